@@ -1,0 +1,27 @@
+"""flexmb: a general flexible-multibody dynamics engine (floating frame of reference).
+
+Python API::
+
+    import flexmb
+    sc = flexmb.load("scenarios/shaft_base.yaml", overrides={"drivers.spin.speed": "10000 rpm"})
+    res = flexmb.simulate(sc)
+    res["shaft"].q_f, res["shaft"].names, res.time
+"""
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .errors import FlexmbError, ModelError, ScenarioError, SimulationFailed, SolverError  # noqa: F401
+from .results import Results  # noqa: F401
+
+
+def load(path, overrides=None):
+    """Load and validate a scenario file; ``overrides`` maps dotted key paths to YAML text."""
+    from .scenario import load_scenario
+    return load_scenario(path, overrides)
+
+
+def simulate(scenario, *, progress=None):
+    """Integrate a scenario in time; returns ``Results`` (raises ``SimulationFailed``)."""
+    from .simulate import simulate as _simulate
+    return _simulate(scenario, progress=progress)
