@@ -1,0 +1,271 @@
+"""Floating-frame-of-reference (FFR) body: inertia invariants and the partitioned equations.
+
+Glossary (seed paper, eqs. 6-12; Shabana, *Dynamics of Multibody Systems*, ch. 5):
+a material point is at r = R + A ū with ū = ū0 + S q_f, S a 3 x n_f shape matrix defined over
+the volume. We use the body-frame quasi-velocities of Pinocchio's LOCAL convention,
+
+    w = [v̄, ω̄, q̇_f],   v̄ = Aᵀ Ṙ,   ω̄ = Ḡ θ̇ (body axes)     (eq. 10),
+
+so that the velocity of a point in body axes is  v̄_P = L w,  L = [I, -ũ, S].  Then
+
+    T = ½ wᵀ M̄(q_f) w,            M̄ = ∫ ρ Lᵀ L dV
+      = [[ m I,     -S̃_t,    S̄    ],
+         [ S̃_t,     I_θθ,    I_θf ],          S_t = ∫ρ ū dV,  S̄ = ∫ρ S dV,
+         [ S̄ᵀ,      I_θfᵀ,   m_ff ]]          I_θθ = ∫ρ ũᵀ ũ dV,  I_θf = ∫ρ ũ S dV,  m_ff = ∫ρ Sᵀ S dV
+
+and the equations of motion (virtual work with the body-frame acceleration
+ā_P = L ẇ + ω̃ v̄ + ω̃² ū + 2 ω̃ S q̇_f) are
+
+    M̄ ẇ = Q̄_v + Q̄_e − [0; 0; k_ff q_f],     Q̄_v = −∫ ρ Lᵀ (ω̃ v̄ + ω̃² ū + 2 ω̃ S q̇_f) dV     (eq. 11)
+
+with partitions
+    (Q̄_v)_R = −(m ω̃ v̄ + ω̃² S_t + 2 ω̃ S̄ q̇_f)
+    (Q̄_v)_θ = −(S̃_t ω̃ v̄ + ω̃ I_θθ ω̄ + 2 ∫ρ ũ ω̃ S q̇_f dV)
+    (Q̄_v)_f = −(S̄ᵀ ω̃ v̄ + ∫ρ Sᵀ ω̃² ū dV + 2 ∫ρ Sᵀ ω̃ S dV q̇_f).
+
+Note on signs: with ũᵀ = −ũ the paper's (12) Ī_θf = ∫ρ ũᵀ S is −I_θf here; the physics is the same.
+The ω̃ v̄ terms appear because v̄ is measured in the moving frame (Ṙ-based forms absorb them in R̈).
+
+All inertia enters through invariants computed *once* by quadrature (no quadrature in the time loop):
+
+    m, c0 = ∫ρ ū0, J0 = ∫ρ ū0 ū0ᵀ, S̄, h0[i,j] = ∫ρ S_iᵀ ū0_j, H[i,j] = ∫ρ S_iᵀ S_j
+
+(S_i is the i-th row of S). With N[i,j] = ∫ρ S_iᵀ ū_j = h0[i,j] + H[i,j] q_f every block above is
+small dense algebra.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Levi-Civita pairs: (ω̃)_ij = -eps_ijk ω_k ; skew(e_k) as 3x3 matrices
+_E = np.zeros((3, 3, 3))
+for _k in range(3):
+    _e = np.zeros(3)
+    _e[_k] = 1.0
+    _E[_k] = np.array([[0.0, -_e[2], _e[1]], [_e[2], 0.0, -_e[0]], [-_e[1], _e[0], 0.0]])
+SKEW_BASIS = _E            # SKEW_BASIS[k] = ẽ_k
+_SYM_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+
+
+def skew(a: np.ndarray) -> np.ndarray:
+    """ã with ã b = a × b."""
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class FFRInvariants:
+    """Volume integrals of the body (SI units). Shapes: n_f elastic coordinates.
+
+    mass (kg); c0 (3,) kg m; J0 (3, 3) kg m^2; Sbar (3, n_f) kg; h0 (3, 3, n_f) kg m;
+    H (3, 3, n_f, n_f) kg; m_ff (n_f, n_f) kg; k_ff (n_f, n_f) N/m.
+    """
+    mass: float
+    c0: np.ndarray
+    J0: np.ndarray
+    Sbar: np.ndarray
+    h0: np.ndarray
+    H: np.ndarray
+    m_ff: np.ndarray
+    k_ff: np.ndarray
+
+    @property
+    def n_f(self) -> int:
+        return self.Sbar.shape[1]
+
+    @classmethod
+    def from_quadrature(cls, points: np.ndarray, weights: np.ndarray, density: float | np.ndarray,
+                        S: np.ndarray, k_ff: np.ndarray) -> "FFRInvariants":
+        """Invariants from a volume rule.
+
+        points (n_p, 3) body coordinates ū0 (m); weights (n_p,) volume weights (m^3);
+        density scalar or (n_p,) (kg/m^3); S (n_p, 3, n_f) shape matrices; k_ff (n_f, n_f).
+        """
+        rw = np.asarray(weights, float) * density                      # (n_p,) kg
+        u0 = np.asarray(points, float)
+        S = np.asarray(S, float)
+        n_f = S.shape[2]
+        mass = float(rw.sum())
+        c0 = rw @ u0
+        J0 = (u0 * rw[:, None]).T @ u0
+        Sbar = np.einsum("p,pia->ia", rw, S)
+        h0 = np.einsum("pia,pj->ija", S * rw[:, None, None], u0)
+        Sw = (S * rw[:, None, None]).reshape(len(rw), 3 * n_f)
+        H = (Sw.T @ S.reshape(len(rw), 3 * n_f)).reshape(3, n_f, 3, n_f).transpose(0, 2, 1, 3)
+        H = 0.5 * (H + H.transpose(1, 0, 3, 2))                       # exact symmetry H[i,j] = H[j,i]^T
+        m_ff = H[0, 0] + H[1, 1] + H[2, 2]
+        return cls(mass, c0, J0, Sbar, h0, np.ascontiguousarray(H), m_ff, np.asarray(k_ff, float))
+
+    @classmethod
+    def rigid(cls, mass: float, com: np.ndarray, inertia_com: np.ndarray) -> "FFRInvariants":
+        """Invariants of a rigid body (n_f = 0) from mass, centre of mass and inertia about it."""
+        com = np.asarray(com, float)
+        I_c = np.asarray(inertia_com, float)
+        # ∫ρ ū ūᵀ about the origin: Σ_c = ½ tr(I_c) 1 - I_c, then parallel axis.
+        J0 = 0.5 * np.trace(I_c) * np.eye(3) - I_c + mass * np.outer(com, com)
+        z = np.zeros
+        return cls(float(mass), mass * com, J0, z((3, 0)), z((3, 3, 0)), z((3, 3, 0, 0)), z((0, 0)), z((0, 0)))
+
+
+class FFRBody:
+    """The FFR equations of one body, assembled from its invariants (model part, immutable)."""
+
+    def __init__(self, inv: FFRInvariants, damping: np.ndarray | None = None):
+        self.inv = inv
+        n = inv.n_f
+        self.n_f = n
+        self.D = np.zeros((n, n)) if damping is None else np.asarray(damping, float)
+        H, h0 = inv.H, inv.h0
+        # G[k] = ∫ρ Sᵀ ẽ_k S (skew, n_f x n_f) and g0[k] = ∫ρ Sᵀ ẽ_k ū0 (n_f): Coriolis and Euler terms
+        self.G = np.einsum("kij,ijab->kab", SKEW_BASIS, H)
+        self.g0 = np.einsum("kij,ija->ka", SKEW_BASIS, h0)
+        # Levi-Civita weights for I_θf[k] = eps_kij N[j, i]
+        self._eps = -SKEW_BASIS  # eps_kij = -(ẽ_k)_ij
+        self._build_linear_form()
+
+    # ------------------------------------------------------------------ prescribed reference motion
+    def _build_linear_form(self) -> None:
+        """Precompute Z with m_ff q̈ = (c · Z) [1, q_f, q̇_f] for prescribed reference motion.
+
+        Coefficients c (16,): [1, a_eff (3), ᾱ (3), W_xx, W_yy, W_zz, W_xy, W_xz, W_yz, 2ω̄ (3)],
+        a_eff = v̄̇ + ω̃ v̄ − Aᵀ g (= Aᵀ(R̈ − g)),  W = ω̃².  The flexible equation is
+
+        m_ff q̈ = −k q − D q̇ − S̄ᵀ a_eff − Σ_k ᾱ_k (g0_k + G_k q) − Σ_ij W_ij (h0_ij + H_ij q) − 2 Σ_k ω̄_k G_k q̇
+        """
+        n = self.n_f
+        inv = self.inv
+        Z = np.zeros((16, n, 1 + 2 * n))
+        Z[0, :, 1:1 + n] = -inv.k_ff
+        Z[0, :, 1 + n:] = -self.D
+        for i in range(3):
+            Z[1 + i, :, 0] = -inv.Sbar[i]
+            Z[4 + i, :, 0] = -self.g0[i]
+            Z[4 + i, :, 1:1 + n] = -self.G[i]
+            Z[13 + i, :, 1 + n:] = -self.G[i]
+        for r, (i, j) in enumerate(_SYM_PAIRS):
+            if i == j:
+                Z[7 + r, :, 0] = -inv.h0[i, i]
+                Z[7 + r, :, 1:1 + n] = -inv.H[i, i]
+            else:
+                Z[7 + r, :, 0] = -(inv.h0[i, j] + inv.h0[j, i])
+                Z[7 + r, :, 1:1 + n] = -(inv.H[i, j] + inv.H[j, i])
+        self.Z = Z.reshape(16, -1)                                    # m_ff q̈ form
+        if n:
+            Minv = np.linalg.inv(inv.m_ff)
+            self.Zm = np.einsum("ab,kbc->kac", Minv, Z).reshape(16, -1)   # q̈ form
+        else:
+            self.Zm = self.Z
+
+    @staticmethod
+    def coefficients(v: np.ndarray, w: np.ndarray, dv: np.ndarray, dw: np.ndarray,
+                     g_body: np.ndarray | None = None) -> np.ndarray:
+        """Coefficient vector c (16,) of the linear form from the frame motion in body axes.
+
+        v, w: frame velocity (m/s) and angular velocity (rad/s); dv, dw: their time derivatives
+        (Pinocchio's LOCAL spatial acceleration); g_body: gravity in body axes (m/s^2) or None.
+        """
+        c = np.empty(16)
+        c[0] = 1.0
+        a = dv + np.cross(w, v)
+        if g_body is not None:
+            a = a - g_body
+        c[1:4] = a
+        c[4:7] = dw
+        wx, wy, wz = w
+        c[7] = -(wy * wy + wz * wz)
+        c[8] = -(wx * wx + wz * wz)
+        c[9] = -(wx * wx + wy * wy)
+        c[10] = wx * wy
+        c[11] = wx * wz
+        c[12] = wy * wz
+        c[13:16] = 2.0 * w
+        return c
+
+    def qdd_prescribed(self, c: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """q̈_f (n_f,) for a prescribed reference motion with coefficients ``c`` (see ``coefficients``)."""
+        n = self.n_f
+        A = (c @ self.Zm).reshape(n, 1 + 2 * n)
+        return A[:, 0] + A[:, 1:1 + n] @ q + A[:, 1 + n:] @ qd
+
+    def generalized_force_prescribed(self, c, q, qd):
+        """m_ff q̈_f, i.e. the right-hand side of the flexible equation (n_f,)."""
+        n = self.n_f
+        A = (c @ self.Z).reshape(n, 1 + 2 * n)
+        return A[:, 0] + A[:, 1:1 + n] @ q + A[:, 1 + n:] @ qd
+
+    # ------------------------------------------------------------------ full partitioned system
+    def _N(self, q):
+        """N[i, j] = ∫ρ S_iᵀ ū_j (3, 3, n_f)."""
+        return self.inv.h0 + self.inv.H @ q
+
+    def first_moment(self, q):
+        """S_t = ∫ρ ū dV (3,) kg m."""
+        return self.inv.c0 + self.inv.Sbar @ q
+
+    def second_moment(self, q, N=None):
+        """Σ = ∫ρ ū ūᵀ dV (3, 3) kg m^2."""
+        N = self._N(q) if N is None else N
+        return self.inv.J0 + self.inv.h0.transpose(1, 0, 2) @ q + N @ q
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M̄(q_f), (6 + n_f, 6 + n_f), for w = [v̄, ω̄, q̇_f]."""
+        inv, n = self.inv, self.n_f
+        N = self._N(q)
+        St = self.first_moment(q)
+        Sig = self.second_moment(q, N)
+        Itt = np.trace(Sig) * np.eye(3) - Sig
+        Itf = np.einsum("kij,jia->ka", self._eps, N)
+        M = np.empty((6 + n, 6 + n))
+        M[:3, :3] = inv.mass * np.eye(3)
+        M[:3, 3:6] = -skew(St)
+        M[3:6, :3] = skew(St)
+        M[3:6, 3:6] = Itt
+        M[:3, 6:] = inv.Sbar
+        M[6:, :3] = inv.Sbar.T
+        M[3:6, 6:] = Itf
+        M[6:, 3:6] = Itf.T
+        M[6:, 6:] = inv.m_ff
+        return M
+
+    def quadratic_velocity(self, q: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """Q̄_v (6 + n_f,) for the state q_f and body velocities w = [v̄, ω̄, q̇_f]."""
+        inv, n = self.inv, self.n_f
+        v, om, qd = w[:3], w[3:6], w[6:]
+        N = self._N(q)
+        St = self.first_moment(q)
+        Sig = self.second_moment(q, N)
+        Itt = np.trace(Sig) * np.eye(3) - Sig
+        wv = np.cross(om, v)
+        Sqd = inv.Sbar @ qd
+        P = N @ qd                                                   # P_ij = ∫ρ ḟ_i ū_j
+        Q = np.empty(6 + n)
+        Q[:3] = -(inv.mass * wv + np.cross(om, np.cross(om, St)) + 2.0 * np.cross(om, Sqd))
+        Q[3:6] = -(np.cross(St, wv) + np.cross(om, Itt @ om) + 2.0 * (om * np.trace(P) - P @ om))
+        if n:
+            W = np.outer(om, om) - (om @ om) * np.eye(3)
+            Q[6:] = -(inv.Sbar.T @ wv + np.einsum("ij,ija->a", W, N) + 2.0 * np.tensordot(om, self.G, 1) @ qd)
+        return Q
+
+    def gravity_force(self, q: np.ndarray, g_body: np.ndarray) -> np.ndarray:
+        """Q̄_e of gravity (6 + n_f,): g_body is gravity in body axes (m/s^2)."""
+        inv = self.inv
+        St = self.first_moment(q)
+        return np.concatenate([inv.mass * g_body, np.cross(St, g_body), inv.Sbar.T @ g_body])
+
+    def elastic_force(self, q, qd):
+        """−k_ff q_f − D q̇_f (n_f,)."""
+        return -(self.inv.k_ff @ q) - self.D @ qd
+
+    # ------------------------------------------------------------------ diagnostics
+    def kinetic_energy(self, q, w):
+        return 0.5 * w @ self.mass_matrix(q) @ w
+
+    def strain_energy(self, q):
+        return 0.5 * q @ self.inv.k_ff @ q
+
+    def momentum_body(self, q, w):
+        """Linear momentum ∫ρ v̄_P (3,) and angular momentum about the frame origin ∫ρ ū × v̄_P (3,),
+        both in body axes."""
+        Mw = self.mass_matrix(q) @ w
+        return Mw[:3], Mw[3:6]

@@ -1,0 +1,1 @@
+"""Reference kinematics: Pinocchio skeleton and closed-form drivers."""

@@ -1,0 +1,91 @@
+"""Time integration behind one interface.
+
+``integrate(rhs, y0, t_out, method=..., rtol=..., atol=...)`` returns the state at the output
+times ``t_out`` (from dense output, not by shortening steps), the number of accepted steps and of
+right-hand-side evaluations, and a status. The default, ``dop853``, is the explicit Runge-Kutta
+method of Dormand & Prince of order 8(5,3) with 7th-order dense output (Hairer, Nørsett & Wanner,
+*Solving ODEs I*, sec. II.5), through scipy's implementation, stepped here one step at a time so
+that a non-finite state stops the run at a known time with everything before it kept.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+METHODS = ("dop853",)
+
+
+@dataclass
+class IntegrationResult:
+    t: np.ndarray                  # (n,) output times reached
+    y: np.ndarray                  # (n, n_state)
+    steps: int
+    nfev: int
+    status: str                    # 'complete' | 'failed' | 'interrupted'
+    message: str = ""
+    t_fail: float | None = None
+
+
+def default_atol(rtol: float) -> float:
+    """Absolute tolerance when the scenario gives none: 1e-6 * rtol in SI units of each state
+    component (elastic coordinates in m are then resolved to a micrometre times rtol)."""
+    return 1e-6 * rtol
+
+
+def integrate(rhs: Callable[[float, np.ndarray], np.ndarray], y0: np.ndarray, t_out: np.ndarray, *,
+              method: str = "dop853", rtol: float = 1e-8, atol: float | None = None,
+              progress: Callable[[float, float], None] | None = None) -> IntegrationResult:
+    """Integrate ẏ = rhs(t, y) from t_out[0] (where y = y0) to t_out[-1]."""
+    from scipy.integrate import DOP853
+
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
+    atol = default_atol(rtol) if atol is None else atol
+    t_out = np.asarray(t_out, float)
+    n = len(t_out)
+    Y = np.empty((n, len(y0)))
+    Y[0] = y0
+    if n == 1:
+        return IntegrationResult(t_out, Y, 0, 0, "complete")
+    t_end = float(t_out[-1])
+    nfev = [0]
+
+    def fun(t, y):
+        nfev[0] += 1
+        return rhs(t, y)
+
+    solver = DOP853(fun, float(t_out[0]), np.array(y0, float), t_end, rtol=rtol, atol=atol)
+    k = 1           # next output index to fill
+    steps = 0
+    status, message, t_fail = "complete", "", None
+    try:
+        while k < n:
+            msg = solver.step()
+            if solver.status == "failed" or not np.all(np.isfinite(solver.y)):
+                status, t_fail = "failed", float(solver.t)
+                message = msg or "the state became non-finite (inf or nan)"
+                break
+            steps += 1
+            t_now = solver.t
+            j = k
+            while j < n and t_out[j] <= t_now:
+                j += 1
+            if j > k:
+                if t_now >= t_end and j == n:
+                    Y[k:n - 1] = solver.dense_output()(t_out[k:n - 1]).T if n - 1 > k else Y[k:n - 1]
+                    Y[n - 1] = solver.y
+                else:
+                    Y[k:j] = solver.dense_output()(t_out[k:j]).T
+                k = j
+            if progress is not None:
+                progress(t_now, t_end)
+            if solver.status == "finished" and k < n:     # guard against round-off at the end
+                Y[k:] = solver.y
+                k = n
+    except KeyboardInterrupt:
+        status, message, t_fail = "interrupted", "interrupted by the user", float(solver.t)
+    except FloatingPointError as exc:
+        status, message, t_fail = "failed", f"floating-point error: {exc}", float(solver.t)
+    return IntegrationResult(t_out[:k], Y[:k], steps, nfev[0], status, message, t_fail)

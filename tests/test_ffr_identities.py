@@ -1,0 +1,150 @@
+"""The FFR body's algebra against independent computations, for arbitrary shape functions.
+
+A body here is a discrete cloud of weighted points with *random* shape matrices: every identity
+below holds exactly for such a body, so the FFR assembly from invariants (no quadrature in the
+time loop) is checked for "any shape functions", not only for beam modes.
+
+- M̄(q_f) and Q̄_v against the direct point sums ∫ρ LᵀL and −∫ρ Lᵀ(ω̃v̄ + ω̃²ū + 2ω̃Sq̇) (round-off).
+- Q̄_v against the Lagrangian terms d/dt(∂T/∂q̇) − ∂T/∂q of T = ½ wᵀM̄w in coordinates
+  q = [R, rotation vector θ, q_f], by central finite differences.
+- The precomputed linear form for prescribed reference motion against the flexible rows of the
+  full partitioned equations.
+"""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from flexmb.bodies.ffr import FFRBody, FFRInvariants, skew
+
+RNG_SEED = 20261213
+
+
+def random_body(n_p=40, n_f=4, seed=RNG_SEED):
+    rng = np.random.default_rng(seed)
+    pts = rng.normal(size=(n_p, 3)) * [0.5, 0.1, 0.08] + [0.4, 0.02, -0.01]
+    wts = rng.uniform(0.5, 1.5, n_p) * 1e-3
+    rho = 7700.0
+    S = rng.normal(size=(n_p, 3, n_f))
+    K = rng.normal(size=(n_f, n_f))
+    K = K @ K.T + n_f * np.eye(n_f)
+    inv = FFRInvariants.from_quadrature(pts, wts, rho, S, K * 1e4)
+    return FFRBody(inv), pts, wts * rho, S
+
+
+def direct(pts, rw, S, q, w):
+    """M̄ and Q̄_v by explicit sums over the points (independent of the invariants)."""
+    v, om, qd = w[:3], w[3:6], w[6:]
+    n_f = S.shape[2]
+    M = np.zeros((6 + n_f, 6 + n_f))
+    Q = np.zeros(6 + n_f)
+    Om = skew(om)
+    for p in range(len(rw)):
+        u = pts[p] + S[p] @ q
+        L = np.hstack([np.eye(3), -skew(u), S[p]])
+        M += rw[p] * L.T @ L
+        acc = Om @ v + Om @ Om @ u + 2.0 * Om @ S[p] @ qd
+        Q -= rw[p] * L.T @ acc
+    return M, Q
+
+
+def test_mass_matrix_and_qv_equal_point_sums():
+    body, pts, rw, S = random_body()
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        q = rng.normal(size=body.n_f) * 0.05
+        w = rng.normal(size=6 + body.n_f) * [1, 1, 1, 30, 20, 10, 1, 1, 1, 1]
+        M_ref, Q_ref = direct(pts, rw, S, q, w)
+        M = body.mass_matrix(q)
+        # round-off: sums of ~40 terms of size ~1, relative 1e-12 is generous
+        np.testing.assert_allclose(M, M_ref, rtol=0, atol=1e-12 * np.abs(M_ref).max())
+        np.testing.assert_allclose(body.quadratic_velocity(q, w), Q_ref, rtol=0,
+                                   atol=1e-12 * np.abs(Q_ref).max())
+        # M̄ symmetric positive definite
+        np.testing.assert_allclose(M, M.T, atol=1e-14 * np.abs(M).max())
+        assert np.linalg.eigvalsh(M).min() > 0
+
+
+def _B(q):
+    """w = B(q) q̇ for q = [R (world), θ rotation vector, q_f]: v̄ = Aᵀ Ṙ, ω̄ = J_r(θ) θ̇."""
+    A = pin.exp3(q[3:6])
+    n = len(q)
+    B = np.eye(n)
+    B[:3, :3] = A.T
+    B[3:6, 3:6] = pin.Jexp3(q[3:6])
+    return B
+
+
+def test_qv_matches_lagrangian_terms():
+    """Bᵀ(M̄ Ḃ q̇ − Q̄_v) = Ṁ_q q̇ − ∂T/∂q with M_q = Bᵀ M̄ B (Lagrange's equations)."""
+    body, *_ = random_body(n_f=3, seed=7)
+    n = 6 + body.n_f
+    rng = np.random.default_rng(2)
+
+    def T(q, qd):
+        w = _B(q) @ qd
+        return 0.5 * w @ body.mass_matrix(q[6:]) @ w
+
+    def Mq(q):
+        B = _B(q)
+        return B.T @ body.mass_matrix(q[6:]) @ B
+
+    for _ in range(4):
+        q = np.concatenate([rng.normal(size=3), rng.normal(size=3) * 0.7, rng.normal(size=body.n_f) * 0.05])
+        qd = rng.normal(size=n) * np.r_[1, 1, 1, 20, 20, 20, np.ones(body.n_f)]
+        h = 1e-6
+        Mdot = (Mq(q + h * qd) - Mq(q - h * qd)) / (2 * h)
+        dTdq = np.array([(T(q + h * e, qd) - T(q - h * e, qd)) / (2 * h) for e in np.eye(n)])
+        lag = Mdot @ qd - dTdq
+        B = _B(q)
+        Bdot_qd = ((_B(q + h * qd) - _B(q - h * qd)) / (2 * h)) @ qd
+        w = B @ qd
+        ours = B.T @ (body.mass_matrix(q[6:]) @ Bdot_qd - body.quadratic_velocity(q[6:], w))
+        # central differences with h = 1e-6 on O(1)-curvature functions: error ~1e-9 relative;
+        # 1e-6 relative to the largest term leaves a margin for the finite-difference noise.
+        np.testing.assert_allclose(ours, lag, rtol=0, atol=1e-6 * np.abs(lag).max())
+
+
+def test_prescribed_linear_form_equals_flexible_rows():
+    """q̈_f from the precomputed linear form = solution of the f-rows of M̄ ẇ = Q̄_v + Q̄_e − k q
+    with the reference acceleration given."""
+    body, *_ = random_body(n_f=5, seed=11)
+    inv = body.inv
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = rng.normal(size=body.n_f) * 0.02
+        qd = rng.normal(size=body.n_f)
+        V = rng.normal(size=6) * [1, 1, 1, 100, 10, 5]
+        Ad = rng.normal(size=6) * [10, 10, 10, 300, 30, 20]
+        g = rng.normal(size=3) * 9.81
+        M = body.mass_matrix(q)
+        Q = body.quadratic_velocity(q, np.concatenate([V, qd])) + body.gravity_force(q, g)
+        Q[6:] += body.elastic_force(q, qd)
+        qdd_ref = np.linalg.solve(M[6:, 6:], Q[6:] - M[6:, :6] @ Ad)
+        c = FFRBody.coefficients(V[:3], V[3:], Ad[:3], Ad[3:], g)
+        np.testing.assert_allclose(body.qdd_prescribed(c, q, qd), qdd_ref, rtol=1e-10,
+                                   atol=1e-10 * np.abs(qdd_ref).max())
+        np.testing.assert_allclose(body.generalized_force_prescribed(c, q, qd), inv.m_ff @ qdd_ref,
+                                   rtol=1e-10, atol=1e-10 * np.abs(inv.m_ff @ qdd_ref).max())
+
+
+def test_rigid_invariants_match_pinocchio_inertia():
+    """FFRInvariants.rigid gives the spatial inertia Pinocchio builds from (m, c, I_c)."""
+    rng = np.random.default_rng(4)
+    m, c = 3.2, rng.normal(size=3)
+    X = rng.normal(size=(3, 3))
+    Ic = X @ X.T + np.eye(3)
+    body = FFRBody(FFRInvariants.rigid(m, c, Ic))
+    Mb = body.mass_matrix(np.zeros(0))
+    np.testing.assert_allclose(Mb, pin.Inertia(m, c, Ic).matrix(), rtol=1e-13, atol=1e-13)
+
+
+@pytest.mark.parametrize("n_f", [0, 3])
+def test_momentum_rows_are_mass_matrix_rows(n_f):
+    body, pts, rw, S = random_body(n_f=max(n_f, 1), seed=5)
+    q = np.full(body.n_f, 0.01)
+    w = np.arange(6 + body.n_f, dtype=float)
+    p, h = body.momentum_body(q, w)
+    u = pts + np.einsum("pia,a->pi", S, q)
+    vP = w[:3] + np.cross(w[3:6], u) + np.einsum("pia,a->pi", S, w[6:])
+    np.testing.assert_allclose(p, rw @ vP, rtol=1e-12)
+    np.testing.assert_allclose(h, (rw[:, None] * np.cross(u, vP)).sum(0), rtol=1e-12)
