@@ -165,21 +165,20 @@ class FFRBody:
         v, w: frame velocity (m/s) and angular velocity (rad/s); dv, dw: their time derivatives
         (Pinocchio's LOCAL spatial acceleration); g_body: gravity in body axes (m/s^2) or None.
         """
-        c = np.empty(16)
-        c[0] = 1.0
-        a = dv + np.cross(w, v)
+        # plain float arithmetic: numpy calls on 3-vectors cost ~1-5 us each, this is the time loop
+        vx, vy, vz = v.tolist()
+        wx, wy, wz = w.tolist()
+        ax, ay, az = dv.tolist()
+        ax += wy * vz - wz * vy
+        ay += wz * vx - wx * vz
+        az += wx * vy - wy * vx
         if g_body is not None:
-            a = a - g_body
-        c[1:4] = a
-        c[4:7] = dw
-        wx, wy, wz = w
-        c[7] = -(wy * wy + wz * wz)
-        c[8] = -(wx * wx + wz * wz)
-        c[9] = -(wx * wx + wy * wy)
-        c[10] = wx * wy
-        c[11] = wx * wz
-        c[12] = wy * wz
-        c[13:16] = 2.0 * w
+            gx, gy, gz = g_body.tolist()
+            ax, ay, az = ax - gx, ay - gy, az - gz
+        ex, ey, ez = dw.tolist()
+        c = np.array([1.0, ax, ay, az, ex, ey, ez,
+                      -(wy * wy + wz * wz), -(wx * wx + wz * wz), -(wx * wx + wy * wy),
+                      wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz])
         return c
 
     def qdd_prescribed(self, c: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
