@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bodies.ffr import FFRBody, FFRInvariants
+from .bodies.ffr import FFRBody, FFRInvariants, cross
 from .errors import ModelError
 from .kinematics.drivers import Driver, make_driver
 from .kinematics.pinmodel import Skeleton
@@ -171,7 +171,7 @@ class System:
                 qd[k:k + 3] = _quat_to_matrix(x, y, z, w) @ vl
                 # q̇ = ½ q ⊗ (ω, 0) with ω in body axes; quaternion (x, y, z, w)
                 vec = np.array([x, y, z])
-                qd[k + 3:k + 6] = 0.5 * (w * om + np.cross(vec, om))
+                qd[k + 3:k + 6] = 0.5 * (w * om + cross(vec, om))
                 qd[k + 6] = -0.5 * vec @ om
                 k += 7
             else:
@@ -210,8 +210,7 @@ class System:
             V, Ad = skel.frame_motion(s.frame_id)
             J = skel.frame_jacobian(q, s.frame_id)[:, self.u_v]
             qf, qdf = q_f[s.sl], qd_f[s.sl]
-            Mb = body.mass_matrix(qf)
-            Qb = body.quadratic_velocity(qf, np.concatenate([V, qdf]))
+            Mb, Qb = body.mass_matrix_and_qv(qf, np.concatenate([V, qdf]))
             if g is not None:
                 Qb += body.gravity_force(qf, skel.frame_rotation(s.frame_id).T @ g)
             if body.n_f:

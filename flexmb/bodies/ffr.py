@@ -46,7 +46,15 @@ for _k in range(3):
     _e[_k] = 1.0
     _E[_k] = np.array([[0.0, -_e[2], _e[1]], [_e[2], 0.0, -_e[0]], [-_e[1], _e[0], 0.0]])
 SKEW_BASIS = _E            # SKEW_BASIS[k] = ẽ_k
+_I3 = np.eye(3)
 _SYM_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for 3-vectors (np.cross costs ~10 us on 3-vectors; this ~1 us)."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def skew(a: np.ndarray) -> np.ndarray:
@@ -209,48 +217,51 @@ class FFRBody:
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """M̄(q_f), (6 + n_f, 6 + n_f), for w = [v̄, ω̄, q̇_f]."""
+        return self.mass_matrix_and_qv(q, None)[0]
+
+    def quadratic_velocity(self, q: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """Q̄_v (6 + n_f,) for the state q_f and body velocities w = [v̄, ω̄, q̇_f]."""
+        return self.mass_matrix_and_qv(q, w)[1]
+
+    def mass_matrix_and_qv(self, q: np.ndarray, w: np.ndarray | None):
+        """(M̄(q_f), Q̄_v(q_f, w)) sharing the deformation-dependent integrals; Q̄_v is None if w is."""
         inv, n = self.inv, self.n_f
         N = self._N(q)
         St = self.first_moment(q)
         Sig = self.second_moment(q, N)
-        Itt = np.trace(Sig) * np.eye(3) - Sig
+        Itt = np.trace(Sig) * _I3 - Sig
         Itf = np.einsum("kij,jia->ka", self._eps, N)
         M = np.empty((6 + n, 6 + n))
-        M[:3, :3] = inv.mass * np.eye(3)
-        M[:3, 3:6] = -skew(St)
-        M[3:6, :3] = skew(St)
+        M[:3, :3] = inv.mass * _I3
+        sSt = skew(St)
+        M[:3, 3:6] = -sSt
+        M[3:6, :3] = sSt
         M[3:6, 3:6] = Itt
         M[:3, 6:] = inv.Sbar
         M[6:, :3] = inv.Sbar.T
         M[3:6, 6:] = Itf
         M[6:, 3:6] = Itf.T
         M[6:, 6:] = inv.m_ff
-        return M
-
-    def quadratic_velocity(self, q: np.ndarray, w: np.ndarray) -> np.ndarray:
-        """Q̄_v (6 + n_f,) for the state q_f and body velocities w = [v̄, ω̄, q̇_f]."""
-        inv, n = self.inv, self.n_f
+        if w is None:
+            return M, None
         v, om, qd = w[:3], w[3:6], w[6:]
-        N = self._N(q)
-        St = self.first_moment(q)
-        Sig = self.second_moment(q, N)
-        Itt = np.trace(Sig) * np.eye(3) - Sig
-        wv = np.cross(om, v)
+        wv = cross(om, v)
         Sqd = inv.Sbar @ qd
         P = N @ qd                                                   # P_ij = ∫ρ ḟ_i ū_j
         Q = np.empty(6 + n)
-        Q[:3] = -(inv.mass * wv + np.cross(om, np.cross(om, St)) + 2.0 * np.cross(om, Sqd))
-        Q[3:6] = -(np.cross(St, wv) + np.cross(om, Itt @ om) + 2.0 * (om * np.trace(P) - P @ om))
+        Q[:3] = -(inv.mass * wv + cross(om, cross(om, St)) + 2.0 * cross(om, Sqd))
+        Q[3:6] = -(cross(St, wv) + cross(om, Itt @ om) + 2.0 * (om * np.trace(P) - P @ om))
         if n:
-            W = np.outer(om, om) - (om @ om) * np.eye(3)
-            Q[6:] = -(inv.Sbar.T @ wv + np.einsum("ij,ija->a", W, N) + 2.0 * np.tensordot(om, self.G, 1) @ qd)
-        return Q
+            W = np.outer(om, om) - (om @ om) * _I3
+            Gw = (om @ self.G.reshape(3, -1)).reshape(n, n)
+            Q[6:] = -(inv.Sbar.T @ wv + W.ravel() @ N.reshape(9, n) + 2.0 * (Gw @ qd))
+        return M, Q
 
     def gravity_force(self, q: np.ndarray, g_body: np.ndarray) -> np.ndarray:
         """Q̄_e of gravity (6 + n_f,): g_body is gravity in body axes (m/s^2)."""
         inv = self.inv
         St = self.first_moment(q)
-        return np.concatenate([inv.mass * g_body, np.cross(St, g_body), inv.Sbar.T @ g_body])
+        return np.concatenate([inv.mass * g_body, cross(St, g_body), inv.Sbar.T @ g_body])
 
     def elastic_force(self, q, qd):
         """−k_ff q_f − D q̇_f (n_f,)."""
