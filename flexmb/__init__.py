@@ -23,5 +23,5 @@ def load(path, overrides=None):
 
 def simulate(scenario, *, progress=None):
     """Integrate a scenario in time; returns ``Results`` (raises ``SimulationFailed``)."""
-    from .simulate import simulate as _simulate
+    from .engine import simulate as _simulate
     return _simulate(scenario, progress=progress)

@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from builders import SEED_E, SEED_RHO, free_scenario, shaft_body
 from flexmb.scenario.spec import (BodySpec, Geometry, JointSpec, JointType, Material, RigidInertia,
                                   Scenario, ScalarJointInitial, Section, SolverSpec)
-from flexmb.simulate import simulate
+from flexmb.engine import simulate
 from flexmb.system import System
 
 

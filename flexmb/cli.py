@@ -1,0 +1,292 @@
+"""The ``flexmb`` command line: ``run``, ``check``, ``view``, ``modes``.
+
+Exit codes: 0 success; 2 bad input (``ScenarioError``/``ModelError`` or a usage error), one line
+per problem; 3 the simulation failed (partial results kept in ``results.partial.h5``); 1 anything
+else; 130 interrupted (Ctrl-C). No traceback is printed unless ``--debug``.
+
+The scenario loader and the engine are reached through :func:`load_scenario` and
+:func:`run_simulation` below, looked up at call time (so tests can monkeypatch them).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import time
+from pathlib import Path
+
+from . import __version__
+from .errors import ModelError, ScenarioError, SimulationFailed
+
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_SIMULATION, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+
+
+# ---------------------------------------------------------------------------- seams
+def load_scenario(path, overrides):
+    """``flexmb.scenario.load_scenario(path, overrides)``; ``overrides`` is the list of the
+    ``--set`` arguments, each ``'dotted.key=YAML value'``."""
+    return importlib.import_module("flexmb.scenario").load_scenario(path, overrides)
+
+
+def run_simulation(scenario, progress):
+    """``flexmb.engine.simulate(scenario, progress=progress)``, looked up at call time (tests patch it)."""
+    return importlib.import_module("flexmb.engine").simulate(scenario, progress=progress)
+
+
+# ---------------------------------------------------------------------------- arguments
+def _key_value(text: str) -> str:
+    key, sep, _ = text.partition("=")
+    if not sep or not key.strip():
+        raise argparse.ArgumentTypeError(
+            f"expected KEY=VALUE (e.g. drivers.spin.speed='10000 rpm'), got {text!r}")
+    return text
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="flexmb", description="Flexible-multibody dynamics (floating frame of reference).")
+    parser.add_argument("--version", action="version", version=f"flexmb {__version__}")
+    verbs = parser.add_subparsers(dest="verb", metavar="VERB", required=True)
+
+    def add_set(p):
+        p.add_argument("--set", dest="overrides", action="append", default=[], type=_key_value,
+                       metavar="KEY=VALUE",
+                       help="override a scenario key by its dotted path; VALUE is parsed as "
+                            "YAML (repeatable)")
+
+    def add_debug(p):
+        p.add_argument("--debug", action="store_true",
+                       help="show the traceback of an unexpected error")
+
+    run = verbs.add_parser("run", help="simulate a scenario and write the results",
+                           description="Simulate a scenario; write results.h5, summary.json, "
+                                       "plots/*.png and animation.html into the run directory.")
+    run.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
+    run.add_argument("--out", metavar="DIR", type=Path,
+                     help="run directory (default: runs/<scenario name>/)")
+    add_set(run)
+    run.add_argument("--no-plots", action="store_true", help="do not write plots/*.png")
+    run.add_argument("--no-animation", action="store_true", help="do not write animation.html")
+    run.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    add_debug(run)
+
+    check = verbs.add_parser("check", help="validate a scenario only")
+    check.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
+    add_set(check)
+    add_debug(check)
+
+    view = verbs.add_parser("view", help="serve a run's animation (not in this release)")
+    view.add_argument("dir", metavar="DIR", help="run directory")
+
+    modes = verbs.add_parser("modes", help="whirl frequencies / Campbell diagram "
+                                           "(not in this release)")
+    modes.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
+    modes.add_argument("--speeds", metavar="SPEC")
+    modes.add_argument("--frame", choices=["body", "inertial"], default="body")
+    modes.add_argument("--json", action="store_true")
+    modes.add_argument("--out", metavar="DIR")
+    add_set(modes)
+    return parser
+
+
+# ---------------------------------------------------------------------------- entry point
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit code (the console script exits with it)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:          # argparse: usage errors exit 2, --help/--version 0
+        return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
+    handler = {"run": _run, "check": _check, "view": _view, "modes": _modes}[args.verb]
+    try:
+        return handler(args)
+    except KeyboardInterrupt:
+        _err("flexmb: interrupted")
+        return EXIT_INTERRUPTED
+    except (ScenarioError, ModelError) as exc:
+        if getattr(args, "debug", False):
+            raise
+        _report_input_error(exc)
+        return EXIT_INPUT
+    except Exception as exc:  # noqa: BLE001 - the last line of defence
+        if getattr(args, "debug", False):
+            raise
+        _err(f"flexmb: internal error: {type(exc).__name__}: {_one_line(str(exc))} "
+             f"(run with --debug for the traceback)")
+        return EXIT_INTERNAL
+
+
+def _err(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def _seconds(t) -> str:
+    try:
+        return f"{float(t):.6g}"
+    except (TypeError, ValueError):
+        return str(t)
+
+
+def _one_line(text: str) -> str:
+    return "; ".join(part.strip() for part in str(text).splitlines() if part.strip())
+
+
+def _report_input_error(exc: Exception) -> None:
+    """One line per problem; the problems already read ``file:line:col: key: ...``."""
+    problems = getattr(exc, "problems", None) or str(exc).splitlines() or [type(exc).__name__]
+    for problem in problems:
+        if _one_line(problem):
+            _err(_one_line(problem))
+
+
+def _view(args) -> int:
+    _err("flexmb view: not available in this release (planned: serving the 3-D animation of "
+         "the deformed bodies; open the run's plots/ and results.h5 meanwhile)")
+    return EXIT_INTERNAL
+
+
+def _modes(args) -> int:
+    _err("flexmb modes: not available in this release (planned: linearisation and Campbell "
+         "diagrams)")
+    return EXIT_INTERNAL
+
+
+def _elastic_count(scenario) -> int:
+    from .scenario.spec import coordinate_names
+    return sum(len(coordinate_names(b.shapes)) for b in scenario.bodies.values()
+               if b.kind == "flexible" and b.shapes is not None)
+
+
+def _check(args) -> int:
+    sc = load_scenario(args.scenario, list(args.overrides))
+    print(f"OK: {sc.name} ({len(sc.bodies)} bodies, {len(sc.joints)} joints, "
+          f"{_elastic_count(sc)} elastic coordinates)")
+    return EXIT_OK
+
+
+def _run(args) -> int:
+    from .output import write_partial, write_run
+
+    sc = load_scenario(args.scenario, list(args.overrides))
+    out_dir = args.out if args.out is not None else Path("runs") / sc.name
+    bar = ProgressBar(enabled=not args.quiet and _isatty(sys.stderr))
+    try:
+        results = run_simulation(sc, bar)
+        bar.clear()
+        _annotate(results, sc)
+        outputs = getattr(sc, "outputs", None)
+        files = write_run(
+            results, out_dir,
+            plots=bool(getattr(outputs, "plots", True)) and not args.no_plots,
+            animation=bool(getattr(outputs, "animation", True)) and not args.no_animation)
+    except SimulationFailed as exc:
+        bar.clear()
+        _err(f"flexmb: simulation failed at t = {_seconds(exc.t_fail)} s: {_one_line(str(exc))}")
+        if exc.partial is not None:
+            partial = exc.partial
+            partial.status = "failed"
+            partial.message = partial.message or _one_line(str(exc))
+            _annotate(partial, sc)
+            files = write_partial(partial, out_dir)
+            _err(f"flexmb: what was computed (up to t = {partial.time_reached:.6g} s) is in "
+                 f"{files['results']} and {files['summary']}; earlier results in {out_dir} "
+                 f"were left unchanged")
+        else:
+            _err("flexmb: the engine returned no partial results; nothing was written")
+        if args.debug:
+            raise
+        return EXIT_SIMULATION
+    except KeyboardInterrupt:
+        bar.clear()
+        _err(f"flexmb: interrupted; {out_dir} left unchanged")
+        return EXIT_INTERRUPTED
+    finally:
+        bar.clear()
+    if not args.quiet:
+        print(format_summary(results, files))
+    return EXIT_OK
+
+
+def _annotate(results, scenario) -> None:
+    """Give the results what the plots and the file use from the scenario, if missing."""
+    extra = results.extra
+    joints = getattr(scenario, "joints", {}) or {}
+    if "joint_types" not in extra and joints:
+        extra["joint_types"] = {n: str(getattr(j, "type", "")) for n, j in joints.items()}
+    if "driven_joints" not in extra:
+        extra["driven_joints"] = list(getattr(scenario, "drivers", {}) or {})
+    if "description" not in extra and getattr(scenario, "description", ""):
+        extra["description"] = scenario.description
+    if not results.scenario_yaml:
+        results.scenario_yaml = getattr(scenario, "resolved_yaml", "") or ""
+    if not results.t_end:
+        solver = getattr(scenario, "solver", None)
+        results.t_end = float(getattr(solver, "t_end", 0.0) or 0.0)
+
+
+def _isatty(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+# ---------------------------------------------------------------------------- output text
+def format_summary(results, files: dict[str, Path]) -> str:
+    """The text ``flexmb run`` prints: run facts, max |q_f| table (mm), files written."""
+    lines = [f"{results.name}: simulated {results.time_reached:.6g} s of {results.t_end:.6g} s "
+             f"in {results.steps} steps ({results.rhs_evaluations} right-hand-side evaluations), "
+             f"wall time {results.wall_time_s:.3g} s"]
+    rows = [(body, coord, value) for body, per in results.max_abs().items()
+            for coord, value in per.items()]
+    if rows:
+        wb = max(len("body"), *(len(b) for b, _, _ in rows))
+        wc = max(len("coordinate"), *(len(c) for _, c, _ in rows))
+        lines.append("max |q_f| over time:")
+        lines.append(f"  {'body':<{wb}}  {'coordinate':<{wc}}  {'(mm)':>12}")
+        for body, coord, value in rows:
+            text = "n/a" if value is None else f"{value * 1e3:.6g}"
+            lines.append(f"  {body:<{wb}}  {coord:<{wc}}  {text:>12}")
+    lines.append("files written:")
+    lines.extend(f"  {path}" for path in files.values())
+    return "\n".join(lines)
+
+
+class ProgressBar:
+    """``progress(t, t_end)`` callback drawing one line on stderr, at most ~10 redraws/s."""
+
+    WIDTH = 30
+    INTERVAL_S = 0.1
+
+    def __init__(self, *, enabled: bool, stream=None):
+        self.enabled = enabled
+        self.stream = stream if stream is not None else sys.stderr
+        self._last = -1.0
+        self._start = time.monotonic()
+        self._drawn = False
+
+    def __call__(self, t: float, t_end: float) -> None:
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if now - self._last < self.INTERVAL_S and t < t_end:
+            return
+        self._last = now
+        frac = min(max(t / t_end, 0.0), 1.0) if t_end > 0 else 1.0
+        filled = int(round(frac * self.WIDTH))
+        elapsed = now - self._start
+        eta = f", {elapsed * (1 - frac) / frac:.0f} s left" if 0.02 < frac < 1 else ""
+        self.stream.write(f"\r[{'#' * filled}{'.' * (self.WIDTH - filled)}] {frac:4.0%} "
+                          f"t = {t:.4g} / {t_end:.4g} s{eta}\x1b[K")
+        self.stream.flush()
+        self._drawn = True
+
+    def clear(self) -> None:
+        if self._drawn:
+            self.stream.write("\r\x1b[K")
+            self.stream.flush()
+            self._drawn = False
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
