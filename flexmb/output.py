@@ -18,6 +18,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from .results import default_file_mode
+
 RESULTS = "results.h5"
 SUMMARY = "summary.json"
 PLOTS = "plots"
@@ -80,6 +82,7 @@ def write_partial(results, out_dir) -> dict[str, Path]:
     fd, tmp_name = tempfile.mkstemp(prefix=f".{PARTIAL_SUMMARY}.", suffix=".tmp", dir=out_dir)
     os.close(fd)
     try:
+        os.chmod(tmp_name, default_file_mode())
         _write_json(results.summary(), Path(tmp_name))
         os.replace(tmp_name, summary)
     except BaseException:

@@ -33,6 +33,13 @@ def _rows(a, n: int) -> np.ndarray:
     return a.reshape(n, -1)
 
 
+def default_file_mode() -> int:
+    """0666 less the process umask: the mode ``open()`` would give a new file."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 @dataclass
 class BodyResult:
     names: tuple[str, ...]          # elastic coordinate names, e.g. ('axial.1', 'y.1', 'z.1')
@@ -136,6 +143,7 @@ class Results:
         os.close(fd)
         tmp = Path(tmp_name)
         try:
+            os.chmod(tmp, default_file_mode())    # mkstemp makes 0600; a results file is a normal file
             with h5py.File(tmp, "w") as f:
                 self._write_h5(f, h5py, __version__)
             with open(tmp, "rb") as fh:      # the data reaches the disk before the rename

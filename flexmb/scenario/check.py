@@ -1,0 +1,164 @@
+"""Primitive checks of raw YAML values for the scenario validator.
+
+Each check reports a problem through the context (``report(path, msg, key=...)``) and
+returns None on failure, so that validation goes on and collects every problem.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+
+import numpy as np
+
+from ..units import Kind, expected, show_value, to_si
+
+ABSENT = object()
+"""Marks a key that is not in its mapping (distinct from an explicit ``null``)."""
+
+_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+_AXES.update({"-" + k: tuple(-c for c in v) for k, v in list(_AXES.items())})
+_AXES.update({"+" + k: v for k, v in list(_AXES.items()) if not k.startswith("-")})
+_AXIS_NAMES = "x, y, z, -x, -y, -z"
+
+
+def suggest(word, valid) -> str | None:
+    if not isinstance(word, str):
+        return None
+    close = difflib.get_close_matches(word, [str(v) for v in valid], n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
+def unknown_message(what: str, word, valid, label: str = "valid") -> str:
+    """``unknown key 'spped'; did you mean 'speed'? valid keys: speed, ...``"""
+    valid = [str(v) for v in valid]
+    close = suggest(word, valid)
+    hint = f"; did you mean '{close}'? " if close else "; "
+    shown = word if isinstance(word, str) else show_value(word)[1:-1]
+    return f"unknown {what} '{shown}'{hint}{label}: {', '.join(valid) or '(none)'}"
+
+
+def rodrigues(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation matrix of ``angle`` (rad) about the unit ``axis``:
+    R = I + sin(a) K + (1 - cos(a)) K^2 (columns: rotated frame's axes in the parent frame)."""
+    x, y, z = axis
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+class Checker:
+    """Primitive checks; ``ctx.report(path, msg, key=False)`` records a problem."""
+
+    def __init__(self, ctx, broken: set = frozenset()):
+        self.ctx = ctx
+        self.broken = broken
+
+    # ---- primitive checks (each reports and returns None on failure)
+
+    def err(self, path, msg, *, key=False):
+        self.ctx.report(path, msg, key=key)
+
+    def mapping(self, path, value, allowed, required=(), *, none_ok=False, unknown=None):
+        """Check a mapping's keys; returns the dict (or None if not a mapping)."""
+        if value is None and none_ok:
+            return {}
+        if not isinstance(value, dict):
+            keys = ", ".join(allowed)
+            self.err(path, f"expected a mapping (keys: {keys}), got {show_value(value)}")
+            return None
+        for k in value:
+            if k not in allowed:
+                if unknown is not None:
+                    unknown(path + (k,), k)
+                else:
+                    self.err(path + (k,), unknown_message("key", k, allowed, "valid keys"), key=True)
+        for k in required:
+            if k not in value:
+                self.missing(path, k)
+        return value
+
+    def missing(self, path, key):
+        self.err(path, f"missing required key '{key}'", key=True)
+
+    def names_mapping(self, path, value, what, *, none_ok=False, non_empty=False):
+        if value is None and none_ok:
+            return {}
+        if not isinstance(value, dict) or (non_empty and not value):
+            self.err(path, f"expected a mapping of {what} names, got {show_value(value)}")
+            return None
+        return value
+
+    def qty(self, path, value, kind, *, check=None, default=ABSENT):
+        if value is ABSENT:
+            return None if default is ABSENT else default
+        try:
+            x = to_si(value, kind)
+        except ValueError as e:
+            self.err(path, str(e))
+            return None
+        bad = ((check == "positive" and not x > 0) or (check == "nonnegative" and not x >= 0))
+        if bad:
+            self.err(path, f"expected {expected(kind, check)}, got {show_value(value)}")
+            return None
+        return x
+
+    def vector(self, path, value, kind, *, default=ABSENT, n=3):
+        if value is ABSENT:
+            return None if default is ABSENT else default
+        if not isinstance(value, list) or len(value) != n:
+            self.err(path, f"expected a list of {n} values, each {expected(kind)}, "
+                           f"got {show_value(value)}")
+            return None
+        out = [self.qty(path + (i,), v, kind) for i, v in enumerate(value)]
+        return None if any(v is None for v in out) else np.array(out, dtype=float)
+
+    def direction(self, path, value):
+        """Axis name (x, -y, ...) or a non-zero 3-vector -> unit vector (3,)."""
+        if isinstance(value, str) and value.strip() in _AXES:
+            return np.array(_AXES[value.strip()]) + 0.0
+        if isinstance(value, list):
+            v = self.vector(path, value, Kind.DIMENSIONLESS)
+            if v is None:
+                return None
+            norm = float(np.linalg.norm(v))
+            if not norm > 0:
+                self.err(path, f"expected a non-zero direction vector, got {show_value(value)}")
+                return None
+            return v / norm + 0.0
+        self.err(path, f"expected one of {_AXIS_NAMES} or a 3-vector (e.g. [0, 1, 1]), "
+                       f"got {show_value(value)}")
+        return None
+
+    def choice(self, path, value, options, *, default=ABSENT):
+        if value is ABSENT:
+            return None if default is ABSENT else default
+        opts = [str(o) for o in options]
+        if isinstance(value, str) and value in opts:
+            return value
+        close = suggest(value, opts)
+        self.err(path, f"expected one of {', '.join(opts)}, got {show_value(value)}"
+                       + (f" (did you mean '{close}'?)" if close else ""))
+        return None
+
+    def integer(self, path, value, *, minimum=0, default=ABSENT):
+        if value is ABSENT:
+            return default
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            self.err(path, f"expected an integer >= {minimum}, got {show_value(value)}")
+            return None
+        return value
+
+    def boolean(self, path, value, *, default=ABSENT):
+        if value is ABSENT:
+            return default
+        if not isinstance(value, bool):
+            self.err(path, f"expected true or false, got {show_value(value)}")
+            return None
+        return value
+
+    def string(self, path, value, *, default=ABSENT, pattern=None, what="a string"):
+        if value is ABSENT:
+            return default
+        if not isinstance(value, str) or (pattern is not None and not pattern.match(value)):
+            self.err(path, f"expected {what}, got {show_value(value)}")
+            return None
+        return value

@@ -1,0 +1,192 @@
+"""Validation of ``bodies.<name>``: flexible beams and rigid bodies -> ``BodySpec``."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..units import Kind, show_value
+from .check import ABSENT, Checker
+from .spec import (BeamModes, BodySpec, Boundary, Geometry, Material, RigidInertia,
+                   RotaryInertia, Section)
+
+BODY_KEYS = ("model", "kind", "geometry", "material", "shapes", "mass", "com", "inertia")
+BEAM_MODES_KEYS = ("boundary", "axial", "bending", "bending_directions", "rotary_inertia")
+
+
+class BodyChecks(Checker):
+    """Checks of one body's keys (after its model file has been merged in)."""
+
+    def body(self, name, raw) -> BodySpec | None:
+        p = ("bodies", name)
+        m = self.mapping(p, raw, BODY_KEYS, ("kind",))
+        if m is None:
+            return None
+        kind = self.choice(p + ("kind",), m.get("kind", ABSENT), ("flexible", "rigid"))
+        if kind == "flexible":
+            for k in ("mass", "com", "inertia"):
+                if k in m:
+                    self.err(p + (k,), "not allowed for a flexible body (its inertia follows "
+                                       "from geometry and material)", key=True)
+            for k in ("geometry", "material", "shapes"):
+                if k not in m:
+                    self.missing(p, k)
+            geometry = self.geometry(p + ("geometry",), m["geometry"]) if "geometry" in m else None
+            material = self.material(p + ("material",), m["material"]) if "material" in m else None
+            shapes = self.shapes(p + ("shapes",), m["shapes"]) if "shapes" in m else None
+            return BodySpec(name, "flexible", geometry, material, shapes)
+        if kind == "rigid":
+            if "shapes" in m:
+                self.err(p + ("shapes",), "not allowed for a rigid body (it has no elastic "
+                                          "coordinates)", key=True)
+            by_geometry = "geometry" in m or "material" in m
+            by_mass = any(k in m for k in ("mass", "com", "inertia"))
+            if by_geometry and by_mass:
+                self.err(p, "a rigid body takes either geometry and material, or mass, com and "
+                            "inertia, not both")
+                return None
+            if by_geometry:
+                for k in ("geometry", "material"):
+                    if k not in m:
+                        self.missing(p, k)
+                geometry = self.geometry(p + ("geometry",), m["geometry"]) if "geometry" in m else None
+                material = self.material(p + ("material",), m["material"]) if "material" in m else None
+                return BodySpec(name, "rigid", geometry, material)
+            for k in ("mass", "inertia"):
+                if k not in m:
+                    self.missing(p, k)
+            return BodySpec(name, "rigid", inertia=self.rigid_inertia(p, m))
+        return None
+
+    def geometry(self, p, raw) -> Geometry | None:
+        m = self.mapping(p, raw, ("length", "section"), ("length", "section"))
+        if m is None:
+            return None
+        length = self.qty(p + ("length",), m.get("length", ABSENT), Kind.LENGTH,
+                          check="positive")
+        section = self.section(p + ("section",), m["section"]) if "section" in m else None
+        if length is None or section is None:
+            return None
+        return Geometry(length, section)
+
+    def section(self, p, raw) -> Section | None:
+        m = self.mapping(p, raw, ("circle", "annulus"))
+        if m is None:
+            return None
+        if len(m) != 1:
+            got = " and ".join(m) if m else "none"
+            self.err(p, f"expected exactly one of circle, annulus, got {got}")
+            return None
+        if "circle" in m:
+            q = p + ("circle",)
+            c = self.mapping(q, m["circle"], ("diameter",), ("diameter",))
+            if c is None:
+                return None
+            d = self.qty(q + ("diameter",), c.get("diameter", ABSENT), Kind.LENGTH,
+                         check="positive")
+            return None if d is None else Section("circle", d)
+        if "annulus" in m:
+            q = p + ("annulus",)
+            a = self.mapping(q, m["annulus"], ("outer_diameter", "inner_diameter"),
+                             ("outer_diameter", "inner_diameter"))
+            if a is None:
+                return None
+            do = self.qty(q + ("outer_diameter",), a.get("outer_diameter", ABSENT),
+                          Kind.LENGTH, check="positive")
+            di = self.qty(q + ("inner_diameter",), a.get("inner_diameter", ABSENT),
+                          Kind.LENGTH, check="nonnegative")
+            if do is None or di is None:
+                return None
+            if not di < do:
+                self.err(q + ("inner_diameter",), f"expected an inner diameter smaller than "
+                         f"the outer diameter ({show_value(a['outer_diameter'])}), got "
+                         f"{show_value(a['inner_diameter'])}")
+                return None
+            return Section("annulus", do, di)
+        return None
+
+    def material(self, p, raw) -> Material | None:
+        m = self.mapping(p, raw, ("youngs_modulus", "density"), ("youngs_modulus", "density"))
+        if m is None:
+            return None
+        e = self.qty(p + ("youngs_modulus",), m.get("youngs_modulus", ABSENT), Kind.PRESSURE,
+                     check="positive")
+        rho = self.qty(p + ("density",), m.get("density", ABSENT), Kind.DENSITY,
+                       check="positive")
+        return None if e is None or rho is None else Material(e, rho)
+
+    def shapes(self, p, raw) -> BeamModes | None:
+        m = self.mapping(p, raw, ("beam_modes",), ("beam_modes",))
+        if m is None or "beam_modes" not in m:
+            return None
+        q = p + ("beam_modes",)
+        b = self.mapping(q, m["beam_modes"], BEAM_MODES_KEYS, ("boundary",))
+        if b is None:
+            return None
+        boundary = self.choice(q + ("boundary",), b.get("boundary", ABSENT),
+                               [x.value for x in Boundary])
+        axial = self.integer(q + ("axial",), b.get("axial", ABSENT), default=0)
+        bending = self.integer(q + ("bending",), b.get("bending", ABSENT), default=0)
+        dirs = self.bending_directions(q + ("bending_directions",),
+                                       b.get("bending_directions", ABSENT), bending)
+        rotary = self.choice(q + ("rotary_inertia",), b.get("rotary_inertia", ABSENT),
+                             [x.value for x in RotaryInertia], default="none")
+        if None in (boundary, axial, bending, dirs, rotary):
+            return None
+        if axial + bending == 0:
+            self.err(q, f"expected at least one elastic coordinate (axial or bending > 0), "
+                        f"got axial: {axial}, bending: {bending}")
+            return None
+        return BeamModes(Boundary(boundary), axial, bending, dirs, RotaryInertia(rotary))
+
+    def bending_directions(self, p, value, bending):
+        if value is ABSENT:
+            return ("y", "z")
+        ok = (isinstance(value, list) and all(isinstance(v, str) and v in ("y", "z")
+                                              for v in value)
+              and len(set(value)) == len(value))
+        if not ok:
+            self.err(p, f"expected a list of distinct directions from [y, z], "
+                        f"got {show_value(value)}")
+            return None
+        if not value and bending and bending > 0:
+            self.err(p, f"expected at least one of y, z (bending is {bending}), got '[]'")
+            return None
+        return tuple(d for d in ("y", "z") if d in value)
+
+    def rigid_inertia(self, p, m) -> RigidInertia | None:
+        mass = self.qty(p + ("mass",), m.get("mass", ABSENT), Kind.MASS, check="positive")
+        com = self.vector(p + ("com",), m.get("com", ABSENT), Kind.LENGTH, default=np.zeros(3))
+        inertia = self.inertia_tensor(p + ("inertia",), m["inertia"]) if "inertia" in m else None
+        if mass is None or com is None or inertia is None:
+            return None
+        return RigidInertia(mass, com, inertia)
+
+    def inertia_tensor(self, p, value):
+        if isinstance(value, list) and len(value) == 3 and all(isinstance(r, list) for r in value):
+            rows = [self.vector(p + (i,), r, Kind.INERTIA) for i, r in enumerate(value)]
+            if any(r is None for r in rows):
+                return None
+            inertia = np.array(rows)
+        elif isinstance(value, list) and len(value) == 3:
+            d = self.vector(p, value, Kind.INERTIA)
+            if d is None:
+                return None
+            inertia = np.diag(d)
+        else:
+            self.err(p, f"expected a 3x3 inertia matrix or 3 principal moments (kg m^2, "
+                        f"e.g. [0.01, 0.02, 0.02]), got {show_value(value)}")
+            return None
+        scale = float(np.max(np.abs(inertia))) or 1.0
+        tol = 1e-9 * scale
+        if np.max(np.abs(inertia - inertia.T)) > tol:
+            self.err(p, f"expected a symmetric inertia matrix, got {show_value(value)}")
+            return None
+        principal = np.linalg.eigvalsh(inertia)
+        if principal[0] < -tol:
+            self.err(p, f"expected a positive semidefinite inertia matrix, got principal "
+                        f"moments {np.array2string(principal, precision=6)}")
+            return None
+        if principal[2] > principal[0] + principal[1] + tol:
+            self.err(p, f"expected principal moments satisfying the triangle inequality "
+                        f"(I3 <= I1 + I2), got {np.array2string(principal, precision=6)}")
+            return None
+        return inertia

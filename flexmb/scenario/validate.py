@@ -1,0 +1,434 @@
+"""Validation of a merged scenario tree -> ``Scenario`` (top level, joints, drivers,
+initial state, solver, outputs; bodies in ``check_bodies``)."""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from ..units import Kind, show_value
+from . import spec
+from .check import ABSENT, rodrigues, suggest, unknown_message
+from .check_bodies import BodyChecks
+from .spec import (BodyInitial, BodySpec, DriverKind, DriverSpec, FreeJointInitial,
+                   JointSpec, JointType, OutputsSpec, Scenario, ScalarJointInitial, SolverSpec)
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
+_SCENARIO_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")
+
+TOP_KEYS = ("name", "description", "bodies", "joints", "drivers", "initial", "solver",
+            "outputs", "gravity")
+JOINT_KEYS = ("type", "parent", "child", "axis", "origin")
+DRIVER_KINDS = tuple(k.value for k in DriverKind)
+SOLVER_METHODS = ("dop853",)
+
+
+class Validator(BodyChecks):
+    """Checks a whole merged tree; ``scenario(tree)`` returns the ``Scenario`` (or None if
+    any problem was reported, all of them through ``ctx``)."""
+
+    # ---- the scenario
+
+    def scenario(self, tree: dict) -> Scenario | None:
+        top = self.mapping((), tree, TOP_KEYS, ("name", "bodies", "joints", "solver"))
+        get = top.get
+        name = self.string(("name",), get("name", ABSENT), pattern=_SCENARIO_NAME,
+                           what="a scenario name (letters, digits, '_', '-', '.'), "
+                                "used as the output folder name")
+        desc = get("description", ABSENT)
+        description = "" if desc is None else self.string(("description",), desc, default="")
+
+        bodies_raw = (self.names_mapping(("bodies",), get("bodies"), "body", non_empty=True)
+                      if "bodies" in top else None)
+        joints_raw = (self.names_mapping(("joints",), get("joints"), "joint")
+                      if "joints" in top else None)
+        # cross-references into a broken bodies/joints mapping would only repeat its error
+        self.refs_ok = bodies_raw is not None and joints_raw is not None
+        bodies_raw, joints_raw = bodies_raw or {}, joints_raw or {}
+        self.check_names(bodies_raw, joints_raw)
+        bodies = {n: self.body(n, b) for n, b in bodies_raw.items() if n not in self.broken}
+        joints = self.joints(joints_raw, bodies_raw)
+        drivers_raw = self.names_mapping(("drivers",), get("drivers", None), "joint",
+                                         none_ok=True) or {}
+        drivers = self.drivers(drivers_raw, joints_raw, joints)
+        initial_raw = self.names_mapping(("initial",), get("initial", None), "body or joint",
+                                         none_ok=True) or {}
+        initial_bodies, initial_joints = self.initial(initial_raw, bodies_raw, bodies,
+                                                      joints_raw, joints, drivers_raw)
+        solver = self.solver(get("solver")) if "solver" in top else None
+        outputs = self.outputs(get("outputs", None))
+        gravity = get("gravity", None)
+        if gravity is not None:
+            gravity = self.vector(("gravity",), gravity, Kind.ACCELERATION)
+
+        if self.ctx.problems:
+            return None
+        return Scenario(name=name, description=description, bodies=bodies, joints=joints,
+                        drivers=drivers, initial_bodies=initial_bodies,
+                        initial_joints=initial_joints, solver=solver, outputs=outputs,
+                        gravity=gravity)
+
+    def check_names(self, bodies_raw, joints_raw):
+        rule = "letters, digits, '_' or '-', starting with a letter or '_'"
+        for group, names in (("bodies", bodies_raw), ("joints", joints_raw)):
+            for n in names:
+                if n == "world":
+                    self.err((group, n), "'world' is reserved for the fixed world frame; "
+                                         "expected another name", key=True)
+                elif not _NAME.match(n):
+                    self.err((group, n), f"expected a name of {rule}, got '{n}'", key=True)
+        for n in joints_raw:
+            if n in bodies_raw:
+                self.err(("joints", n), f"joint name '{n}' is also a body name; bodies and "
+                                        f"joints need distinct names", key=True)
+
+    # ---- joints
+
+    def joints(self, joints_raw, bodies_raw) -> dict[str, JointSpec]:
+        specs: dict[str, JointSpec | None] = {}
+        parents: dict[str, str] = {}
+        child_of: dict[str, str] = {}
+        for name, raw in joints_raw.items():
+            p = ("joints", name)
+            m = self.mapping(p, raw, JOINT_KEYS, ("type", "parent"))
+            if m is None:
+                specs[name] = None
+                continue
+            jtype = self.choice(p + ("type",), m.get("type", ABSENT),
+                                [t.value for t in JointType])
+            parent = m.get("parent", ABSENT)
+            if parent is not ABSENT:
+                if not isinstance(parent, str):
+                    self.err(p + ("parent",), f"expected 'world' or a joint name, "
+                                              f"got {show_value(parent)}")
+                elif parent != "world" and parent not in joints_raw:
+                    valid = ["world", *(j for j in joints_raw if j != name)]
+                    hint = ""
+                    if parent in bodies_raw:
+                        carrier = next((j for j, r in joints_raw.items()
+                                        if isinstance(r, dict) and r.get("child") == parent), None)
+                        hint = f" ('{parent}' is a body" + (
+                            f"; the joint carrying it is '{carrier}')" if carrier else ")")
+                    self.err(p + ("parent",), unknown_message("joint", parent, valid)
+                             + hint)
+                else:
+                    parents[name] = parent
+            child = m.get("child", ABSENT)
+            if child is not ABSENT:
+                if not self.refs_ok:
+                    child = None
+                elif not isinstance(child, str) or child not in bodies_raw:
+                    self.err(p + ("child",), unknown_message("body", child, bodies_raw))
+                    child = None
+                elif child in child_of:
+                    self.err(p + ("child",), f"body '{child}' is already the child of joint "
+                                             f"'{child_of[child]}'; a body hangs on one joint")
+                    child = None
+                else:
+                    child_of[child] = name
+            else:
+                child = None
+            axis = None
+            if jtype in ("revolute", "prismatic"):
+                if "axis" not in m:
+                    self.missing(p, "axis")
+                else:
+                    axis = self.direction(p + ("axis",), m["axis"])
+            elif jtype is not None and "axis" in m:
+                self.err(p + ("axis",), f"not allowed for a {jtype} joint (only revolute and "
+                                        f"prismatic joints have an axis)", key=True)
+            pos, rot = self.origin(p + ("origin",), m.get("origin", ABSENT))
+            if jtype is None or pos is None or rot is None or (
+                    jtype in ("revolute", "prismatic") and axis is None):
+                specs[name] = None
+            else:
+                specs[name] = JointSpec(name, JointType(jtype), m.get("parent"), child, axis,
+                                        pos, rot)
+        for b in bodies_raw if self.refs_ok else ():
+            if b not in child_of:
+                self.err(("bodies", b), f"body '{b}' is not attached: expected one joint with "
+                                        f"'child: {b}', got none", key=True)
+        order = self.topological(list(joints_raw), parents)
+        return {n: specs[n] for n in order}
+
+    def topological(self, names, parents):
+        """Parents before children, otherwise as written; reports cycles."""
+        order, done, reported = [], set(), set()
+
+        def visit(n, stack):
+            if n in done:
+                return
+            if n in stack:
+                cycle = stack[stack.index(n):] + [n]
+                if not set(cycle) & reported:
+                    reported.update(cycle)
+                    self.err(("joints", cycle[0], "parent"),
+                             f"joints form a cycle: {' -> '.join(cycle)}; expected a tree "
+                             f"rooted at 'world'")
+                return
+            par = parents.get(n)
+            if par is not None and par != "world":
+                visit(par, stack + [n])
+            if n not in done:
+                done.add(n)
+                order.append(n)
+
+        for n in names:
+            visit(n, [])
+        return order
+
+    def origin(self, p, raw):
+        if raw is ABSENT or raw is None:
+            return np.zeros(3), np.eye(3)
+        m = self.mapping(p, raw, ("position", "rotation"))
+        if m is None:
+            return None, None
+        pos = self.vector(p + ("position",), m.get("position", ABSENT), Kind.LENGTH,
+                          default=np.zeros(3))
+        rot = self.rotation(p + ("rotation",), m.get("rotation", ABSENT))
+        return pos, rot
+
+    def rotation(self, p, raw):
+        if raw is ABSENT or raw is None:
+            return np.eye(3)
+        m = self.mapping(p, raw, ("axis", "angle"), ("axis", "angle"))
+        if m is None or "axis" not in m or "angle" not in m:
+            return None
+        axis = self.direction(p + ("axis",), m["axis"])
+        angle = self.qty(p + ("angle",), m["angle"], Kind.ANGLE)
+        if axis is None or angle is None:
+            return None
+        return rodrigues(axis, angle)
+
+    # ---- drivers
+
+    def drivers(self, drivers_raw, joints_raw, joints) -> dict[str, DriverSpec]:
+        out = {}
+        for jname, raw in drivers_raw.items():
+            p = ("drivers", jname)
+            if jname not in joints_raw:
+                if not self.refs_ok:
+                    continue
+                self.err(p, unknown_message("joint", jname, joints_raw), key=True)
+                continue
+            jraw = joints_raw[jname]
+            jtype = jraw.get("type") if isinstance(jraw, dict) else None
+            if jtype in ("fixed", "free"):
+                self.err(p, f"joint '{jname}' is a {jtype} joint; expected a revolute or "
+                            f"prismatic joint (only those can be driven)", key=True)
+                continue
+            if jtype not in ("revolute", "prismatic"):
+                continue  # the joint's own error has been reported
+            spec_ = self.driver(p, raw, jtype)
+            if spec_ is not None:
+                out[jname] = DriverSpec(jname, *spec_)
+        return out
+
+    def driver(self, p, raw, jtype):
+        def unknown(path, k):
+            if suggest(k, (*DRIVER_KINDS, "initial")) == "initial":
+                self.err(path, unknown_message("key", k, (*DRIVER_KINDS, "initial"), "valid keys"),
+                         key=True)
+            else:
+                self.err(path, unknown_message("driver", k, DRIVER_KINDS), key=True)
+
+        m = self.mapping(p, raw, (*DRIVER_KINDS, "initial"), unknown=unknown)
+        if m is None:
+            return None
+        kinds = [k for k in DRIVER_KINDS if k in m]
+        if len(kinds) != 1:
+            if not kinds and all(k == "initial" for k in m):
+                self.err(p, f"expected one driver ({', '.join(DRIVER_KINDS)}), got none")
+            elif len(kinds) > 1:
+                self.err(p, f"expected exactly one driver, got {' and '.join(kinds)}")
+            return None
+        kind = kinds[0]
+        rev = jtype == "revolute"
+        speed_kind = Kind.ANGULAR_SPEED if rev else Kind.VELOCITY
+        pos_kind = Kind.ANGLE if rev else Kind.LENGTH
+        q = p + (kind,)
+        v = m[kind]
+        params: dict | None
+        if kind == "speed":
+            s = self.qty(q, v, speed_kind)
+            params = None if s is None else {"speed": s}
+        elif kind == "ramp_exp":
+            d = self.mapping(q, v, ("final_speed", "tau"), ("final_speed", "tau"))
+            params = None if d is None else {
+                "final_speed": self.qty(q + ("final_speed",), d.get("final_speed", ABSENT),
+                                        speed_kind),
+                "tau": self.qty(q + ("tau",), d.get("tau", ABSENT), Kind.RATE,
+                                check="positive")}
+        elif kind == "harmonic":
+            d = self.mapping(q, v, ("amplitude", "frequency", "phase", "offset"),
+                             ("amplitude", "frequency"))
+            params = None if d is None else {
+                "amplitude": self.qty(q + ("amplitude",), d.get("amplitude", ABSENT), pos_kind),
+                "frequency": self.qty(q + ("frequency",), d.get("frequency", ABSENT),
+                                      Kind.FREQUENCY, check="positive"),
+                "phase": self.qty(q + ("phase",), d.get("phase", ABSENT), Kind.ANGLE,
+                                  default=0.0),
+                "offset": self.qty(q + ("offset",), d.get("offset", ABSENT), pos_kind,
+                                   default=0.0)}
+        else:  # spin_up
+            d = self.mapping(q, v, ("final_speed", "duration"), ("final_speed", "duration"))
+            params = None if d is None else {
+                "final_speed": self.qty(q + ("final_speed",), d.get("final_speed", ABSENT),
+                                        speed_kind),
+                "duration": self.qty(q + ("duration",), d.get("duration", ABSENT), Kind.TIME,
+                                     check="positive")}
+        if kind == "harmonic":
+            if "initial" in m:
+                self.err(p + ("initial",), "not used by a harmonic driver; expected "
+                                           "harmonic.offset for the mean position", key=True)
+                return None
+        else:
+            init = self.qty(p + ("initial",), m.get("initial", ABSENT), pos_kind, default=0.0)
+            if params is not None:
+                params["initial"] = init
+        if params is None or any(x is None for x in params.values()):
+            return None
+        return DriverKind(kind), params
+
+    # ---- initial state
+
+    def initial(self, initial_raw, bodies_raw, bodies, joints_raw, joints, drivers_raw):
+        ib: dict[str, BodyInitial] = {}
+        ij: dict = {}
+        for name, raw in initial_raw.items():
+            p = ("initial", name)
+            if name in bodies_raw:
+                b = bodies.get(name)
+                if b is None:
+                    continue  # the body's own errors have been reported
+                if b.kind != "flexible":
+                    self.err(p, f"body '{name}' is rigid: it has no elastic coordinates; "
+                                f"expected a flexible body", key=True)
+                    continue
+                r = self.body_initial(p, raw, b)
+                if r is not None:
+                    ib[name] = r
+            elif name in joints_raw:
+                j = joints.get(name)
+                if j is None:
+                    continue
+                if name in drivers_raw:
+                    self.err(p, f"joint '{name}' is driven; its motion comes from "
+                                f"drivers.{name} (expected no initial state)", key=True)
+                elif j.type is JointType.FIXED:
+                    self.err(p, f"joint '{name}' is fixed: it has no state; expected a "
+                                f"revolute, prismatic or free joint", key=True)
+                elif j.type is JointType.FREE:
+                    r = self.free_initial(p, raw)
+                    if r is not None:
+                        ij[name] = r
+                else:
+                    r = self.scalar_initial(p, raw, j.type)
+                    if r is not None:
+                        ij[name] = r
+            elif self.refs_ok:
+                valid = [*bodies_raw, *joints_raw]
+                self.err(p, unknown_message("body or joint", name, valid), key=True)
+        # every undriven movable joint gets an entry (at rest at zero/identity by default)
+        out_j = {}
+        for n, j in joints.items():
+            if j is None or n in drivers_raw or j.type is JointType.FIXED:
+                continue
+            if n in ij:
+                out_j[n] = ij[n]
+            elif j.type is JointType.FREE:
+                out_j[n] = FreeJointInitial(np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3))
+            else:
+                out_j[n] = ScalarJointInitial()
+        return ib, out_j
+
+    def body_initial(self, p, raw, body: BodySpec) -> BodyInitial | None:
+        m = self.mapping(p, raw, ("q_f", "q_f_dot"), none_ok=True)
+        if m is None or body.shapes is None:
+            return None
+        names = spec.coordinate_names(body.shapes)
+        out = {}
+        for sub, kind in (("q_f", Kind.LENGTH), ("q_f_dot", Kind.VELOCITY)):
+            q = p + (sub,)
+            c = self.names_mapping(q, m.get(sub, None), "coordinate", none_ok=True)
+            vals = {}
+            for coord, v in (c or {}).items():
+                if coord not in names:
+                    self.err(q + (coord,), unknown_message("coordinate", coord, names), key=True)
+                    continue
+                x = self.qty(q + (coord,), v, kind)
+                if x is not None:
+                    vals[coord] = x
+            out[sub] = vals
+        return BodyInitial(out["q_f"], out["q_f_dot"])
+
+    def scalar_initial(self, p, raw, jtype) -> ScalarJointInitial | None:
+        m = self.mapping(p, raw, ("q", "v"), none_ok=True)
+        if m is None:
+            return None
+        rev = jtype is JointType.REVOLUTE
+        q = self.qty(p + ("q",), m.get("q", ABSENT), Kind.ANGLE if rev else Kind.LENGTH,
+                     default=0.0)
+        v = self.qty(p + ("v",), m.get("v", ABSENT),
+                     Kind.ANGULAR_SPEED if rev else Kind.VELOCITY, default=0.0)
+        return None if q is None or v is None else ScalarJointInitial(q, v)
+
+    def free_initial(self, p, raw) -> FreeJointInitial | None:
+        m = self.mapping(p, raw, ("position", "rotation", "velocity"), none_ok=True)
+        if m is None:
+            return None
+        pos = self.vector(p + ("position",), m.get("position", ABSENT), Kind.LENGTH,
+                          default=np.zeros(3))
+        rot = self.rotation(p + ("rotation",), m.get("rotation", ABSENT))
+        lin = ang = None
+        vel = self.mapping(p + ("velocity",), m.get("velocity", None), ("linear", "angular"),
+                           none_ok=True)
+        if vel is not None:
+            lin = self.vector(p + ("velocity", "linear"), vel.get("linear", ABSENT),
+                              Kind.VELOCITY, default=np.zeros(3))
+            ang = self.vector(p + ("velocity", "angular"), vel.get("angular", ABSENT),
+                              Kind.ANGULAR_SPEED, default=np.zeros(3))
+        if any(x is None for x in (pos, rot, lin, ang)):
+            return None
+        return FreeJointInitial(pos, rot, lin, ang)
+
+    # ---- solver and outputs
+
+    def solver(self, raw) -> SolverSpec | None:
+        p = ("solver",)
+        m = self.mapping(p, raw, ("t_end", "output_step", "rtol", "atol", "method"),
+                         ("t_end", "output_step"))
+        if m is None:
+            return None
+        t_end = self.qty(p + ("t_end",), m.get("t_end", ABSENT), Kind.TIME, check="positive")
+        step = self.qty(p + ("output_step",), m.get("output_step", ABSENT), Kind.TIME,
+                        check="positive")
+        if t_end is not None and step is not None and step > t_end:
+            self.err(p + ("output_step",), f"expected a time step no longer than t_end "
+                                           f"({show_value(m['t_end'])}), got "
+                                           f"{show_value(m['output_step'])}")
+            step = None
+        rtol = self.qty(p + ("rtol",), m.get("rtol", ABSENT), Kind.DIMENSIONLESS, default=1e-8)
+        if rtol is not None and not 0 < rtol < 1:
+            self.err(p + ("rtol",), f"expected a relative tolerance between 0 and 1 "
+                                    f"(e.g. '1e-9'), got {show_value(m['rtol'])}")
+            rtol = None
+        atol = m.get("atol", None)
+        if atol is not None:
+            atol = self.qty(p + ("atol",), atol, Kind.DIMENSIONLESS, check="positive")
+            if atol is None:
+                return None
+        method = self.choice(p + ("method",), m.get("method", ABSENT), SOLVER_METHODS,
+                             default="dop853")
+        if None in (t_end, step, rtol, method):
+            return None
+        return SolverSpec(t_end, step, rtol, atol, method)
+
+    def outputs(self, raw) -> OutputsSpec | None:
+        p = ("outputs",)
+        m = self.mapping(p, raw, ("plots", "animation"), none_ok=True)
+        if m is None:
+            return None
+        plots = self.boolean(p + ("plots",), m.get("plots", ABSENT), default=True)
+        anim = self.boolean(p + ("animation",), m.get("animation", ABSENT), default=True)
+        return None if plots is None or anim is None else OutputsSpec(plots, anim)

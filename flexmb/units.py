@@ -1,0 +1,237 @@
+"""Physical quantities at the input boundary: raw YAML values -> SI floats.
+
+This is the only module of flexmb that uses ``pint``. Everything past the scenario loader
+sees SI floats and numpy arrays.
+
+A raw value is a number (already SI: bare numbers are SI) or a string such as
+``"2250 rpm"``, ``"0.005 in"``, ``"12 1/s"``, ``"2.07e11 Pa"`` or ``"1e-9"`` (PyYAML reads
+``1e-9`` as a string, so number-only strings are accepted too).
+
+Angles and the pint trap
+------------------------
+pint treats the radian as dimensionless, so it happily converts ``1000 Hz`` to
+``1000 rad/s``. flexmb reads hertz as *cycles* per second instead:
+
+* an angular speed given in a unit containing hertz is multiplied by 2 pi
+  (``1000 Hz`` -> 6283.18... rad/s); ``1/s`` alone means rad/s;
+* a frequency given in an angular unit (rad/s, deg/s, rpm, ...) is divided by 2 pi
+  (``60 rpm`` -> 1 Hz, ``2 pi rad/s`` -> 1 Hz); ``1/s`` alone means Hz.
+"""
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from functools import lru_cache
+
+import numpy as np
+import pint
+
+__all__ = ["Kind", "ureg", "to_si", "vector_to_si", "expected", "show_value"]
+
+ureg = pint.UnitRegistry()
+"""The one pint registry of flexmb."""
+
+TWO_PI = 2.0 * math.pi
+
+
+class Kind(StrEnum):
+    """The physical kinds a scenario value may have (SI unit in the comment)."""
+    LENGTH = "length"                  # m
+    TIME = "time"                      # s
+    ANGLE = "angle"                    # rad (bare number = rad; deg, turn, ... allowed)
+    ANGULAR_SPEED = "angular_speed"    # rad/s (rpm, rad/s, deg/s, 1/s, Hz = cycles/s)
+    FREQUENCY = "frequency"            # Hz (rad/s and rpm are converted by 1/(2 pi))
+    RATE = "rate"                      # 1/s (e.g. the tau of an exponential ramp)
+    VELOCITY = "velocity"              # m/s
+    ACCELERATION = "acceleration"      # m/s^2
+    PRESSURE = "pressure"              # Pa
+    DENSITY = "density"                # kg/m^3
+    MASS = "mass"                      # kg
+    INERTIA = "inertia"                # kg m^2
+    DIMENSIONLESS = "dimensionless"    # 1
+
+
+@dataclass(frozen=True)
+class _KindInfo:
+    label: str          # words used in messages
+    example: str        # a value the user could have written
+    dimension: str      # pint dimensionality ('' = dimensionless)
+    si_unit: str        # unit the magnitude is returned in
+
+
+_KINDS: dict[Kind, _KindInfo] = {
+    Kind.LENGTH: _KindInfo("length", "20 mm", "[length]", "m"),
+    Kind.TIME: _KindInfo("time", "0.5 s", "[time]", "s"),
+    Kind.ANGLE: _KindInfo("angle", "90 deg", "", "rad"),
+    Kind.ANGULAR_SPEED: _KindInfo("angular speed", "2250 rpm", "1/[time]", "rad/s"),
+    Kind.FREQUENCY: _KindInfo("frequency", "1000 Hz", "1/[time]", "Hz"),
+    Kind.RATE: _KindInfo("rate", "12 1/s", "1/[time]", "1/s"),
+    Kind.VELOCITY: _KindInfo("velocity", "0.5 m/s", "[length]/[time]", "m/s"),
+    Kind.ACCELERATION: _KindInfo("acceleration", "9.81 m/s^2", "[length]/[time]**2", "m/s^2"),
+    Kind.PRESSURE: _KindInfo("pressure", "2.07e11 Pa", "[mass]/[length]/[time]**2", "Pa"),
+    Kind.DENSITY: _KindInfo("density", "7700 kg/m^3", "[mass]/[length]**3", "kg/m^3"),
+    Kind.MASS: _KindInfo("mass", "1.5 kg", "[mass]", "kg"),
+    Kind.INERTIA: _KindInfo("moment of inertia", "0.02 kg m^2", "[mass]*[length]**2", "kg*m^2"),
+    Kind.DIMENSIONLESS: _KindInfo("dimensionless number", "1e-9", "", ""),
+}
+
+_NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*\Z", re.S)
+
+
+def _article(words: str) -> str:
+    return ("an " if words[:1].lower() in "aeiou" else "a ") + words
+
+
+def expected(kind: Kind | str, qualifier: str = "") -> str:
+    """Text for messages, e.g. ``expected('length', 'positive')`` ->
+    ``"a positive length (e.g. '20 mm')"``."""
+    info = _KINDS[Kind(kind)]
+    words = f"{qualifier} {info.label}" if qualifier else info.label
+    return f"{_article(words)} (e.g. '{info.example}')"
+
+
+def show_value(value) -> str:
+    """The value as the user wrote it, quoted, for messages: ``'2250 kg'``, ``'-0.02'``,
+    ``'true'``, ``'null'``, ``'[1, 2]'``."""
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif value is None:
+        text = "null"
+    elif isinstance(value, str):
+        text = value
+    elif isinstance(value, float):
+        text = repr(value)
+    elif isinstance(value, dict):
+        text = "{" + ", ".join(f"{k}: {show_value(v)[1:-1]}" for k, v in value.items()) + "}"
+    elif isinstance(value, (list, tuple)):
+        text = "[" + ", ".join(show_value(v)[1:-1] for v in value) + "]"
+    else:
+        text = str(value)
+    return f"'{text}'"
+
+
+@lru_cache(maxsize=256)
+def _unit_quantity(text: str):
+    """Parse a unit expression (``'rpm'``, ``'kg/m^3'``, ``'1/s'``) to a pint Quantity of
+    magnitude 1, or None if it is not a unit."""
+    try:
+        q = ureg.parse_expression(text)
+    except Exception:  # pint raises many kinds (UndefinedUnitError, TokenError, ...)
+        return None
+    if not isinstance(q, ureg.Quantity) or q.magnitude != 1:
+        return None  # e.g. 'm 3' would silently mean 3 m
+    return q
+
+
+def _has_angle(q) -> bool:
+    """True if the unit involves an angle (rad, deg, turn, rpm, ...); pint keeps the radian
+    in the root units although it counts it as dimensionless."""
+    _, root = ureg.get_root_units(q.units)
+    return "radian" in str(root)
+
+
+def _has_hertz(q) -> bool:
+    return "hertz" in str(q.units)
+
+
+def to_si(value, kind: Kind | str) -> float:
+    """Convert one raw YAML value to an SI float of the given kind.
+
+    Parameters
+    ----------
+    value : int, float or str
+        A bare number (SI) or a string ``"<number> [<unit>]"``.
+    kind : Kind or str
+        The expected physical kind; decides the SI unit and how hertz/radians are read.
+
+    Raises
+    ------
+    ValueError
+        With the message ``expected a <kind> (e.g. '<example>'), got '<value>'``.
+    """
+    kind = Kind(kind)
+    info = _KINDS[kind]
+
+    def fail():
+        return ValueError(f"expected {expected(kind)}, got {show_value(value)}")
+
+    if isinstance(value, bool):
+        raise fail()
+    if isinstance(value, (int, float)):
+        if not math.isfinite(value):
+            raise fail()
+        return float(value)
+    if not isinstance(value, str):
+        raise fail()
+    m = _NUMBER.match(value)
+    if m is None:
+        raise fail()
+    magnitude = float(m.group(1))
+    unit_text = m.group(2)
+    if not unit_text:
+        if not math.isfinite(magnitude):
+            raise fail()
+        return magnitude
+    unit = _unit_quantity(unit_text)
+    if unit is None:
+        raise fail()
+    q = magnitude * unit
+    try:
+        if info.dimension == "":
+            if not q.dimensionless:
+                raise fail()
+            if kind is Kind.ANGLE:
+                si = q.to("rad").magnitude
+            else:
+                if _has_angle(q):
+                    raise fail()  # an angle where a plain number is meant
+                si = q.to("dimensionless").magnitude
+        else:
+            if not q.check(info.dimension):
+                raise fail()
+            if kind is Kind.ANGULAR_SPEED:
+                if _has_angle(q):
+                    si = q.to("rad/s").magnitude
+                elif _has_hertz(q):
+                    si = q.to("Hz").magnitude * TWO_PI  # cycles per second
+                else:
+                    si = q.to("1/s").magnitude          # plain 1/s = rad/s
+            elif kind is Kind.FREQUENCY:
+                if _has_angle(q):
+                    si = q.to("rad/s").magnitude / TWO_PI
+                else:
+                    si = q.to("Hz").magnitude
+            else:
+                si = q.to(info.si_unit).magnitude
+    except pint.PintError:
+        raise fail() from None
+    si = float(si)
+    if not math.isfinite(si):
+        raise fail()
+    return si
+
+
+def vector_to_si(value, kind: Kind | str, n: int = 3) -> np.ndarray:
+    """Convert a list of ``n`` raw values (each a number or quantity string) to an SI
+    array of shape ``(n,)``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a list of ``n`` items, or an item is not of the kind (the
+        message then starts with ``item <i>:``).
+    """
+    kind = Kind(kind)
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or len(value) != n:
+        raise ValueError(f"expected a list of {n} values, each {expected(kind)}, "
+                         f"got {show_value(value)}")
+    out = np.empty(n)
+    for i, item in enumerate(value):
+        try:
+            out[i] = to_si(item, kind)
+        except ValueError as e:
+            raise ValueError(f"item {i}: {e}") from None
+    return out
