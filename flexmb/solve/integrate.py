@@ -61,31 +61,34 @@ def integrate(rhs: Callable[[float, np.ndarray], np.ndarray], y0: np.ndarray, t_
     steps = 0
     status, message, t_fail = "complete", "", None
     try:
-        while k < n:
-            msg = solver.step()
-            if solver.status == "failed" or not np.all(np.isfinite(solver.y)):
-                status, t_fail = "failed", float(solver.t)
-                message = msg or "the state became non-finite (inf or nan)"
-                break
-            steps += 1
-            t_now = solver.t
-            j = k
-            while j < n and t_out[j] <= t_now:
-                j += 1
-            if j > k:
-                if t_now >= t_end and j == n:
-                    Y[k:n - 1] = solver.dense_output()(t_out[k:n - 1]).T if n - 1 > k else Y[k:n - 1]
-                    Y[n - 1] = solver.y
-                else:
-                    Y[k:j] = solver.dense_output()(t_out[k:j]).T
-                k = j
-            if progress is not None:
-                progress(t_now, t_end)
-            if solver.status == "finished" and k < n:     # guard against round-off at the end
-                Y[k:] = solver.y
-                k = n
+        with np.errstate(over="ignore", invalid="ignore"):   # a blow-up is reported, not warned
+            while k < n:
+                msg = solver.step()
+                if solver.status == "failed" or not np.all(np.isfinite(solver.y)):
+                    status, t_fail = "failed", float(solver.t)
+                    if not np.all(np.isfinite(solver.y)):
+                        message = "the state became non-finite (inf or nan)"
+                    else:
+                        message = f"the integrator gave up: {msg} (the solution is likely unbounded)"
+                    break
+                steps += 1
+                t_now = solver.t
+                j = k
+                while j < n and t_out[j] <= t_now:
+                    j += 1
+                if j > k:
+                    if j == n and solver.status == "finished":
+                        if n - 1 > k:
+                            Y[k:n - 1] = solver.dense_output()(t_out[k:n - 1]).T
+                        Y[n - 1] = solver.y
+                    else:
+                        Y[k:j] = solver.dense_output()(t_out[k:j]).T
+                    k = j
+                if progress is not None:
+                    progress(t_now, t_end)
+                if solver.status == "finished" and k < n:     # round-off at the end
+                    Y[k:] = solver.y
+                    k = n
     except KeyboardInterrupt:
         status, message, t_fail = "interrupted", "interrupted by the user", float(solver.t)
-    except FloatingPointError as exc:
-        status, message, t_fail = "failed", f"floating-point error: {exc}", float(solver.t)
     return IntegrationResult(t_out[:k], Y[:k], steps, nfev[0], status, message, t_fail)
