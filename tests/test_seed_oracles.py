@@ -203,3 +203,24 @@ def test_single_plane_divergence_section_8_1():
         else:
             ref = q0 * np.cos(np.sqrt(wn**2 - omega**2) * res.time)
         np.testing.assert_allclose(q, ref, rtol=1e-7, atol=1e-9 * q0)
+
+
+@pytest.mark.slow
+def test_base_excitation_trends_section_10():
+    """Section 10 claims that hold (0.5 s runs, Vb = 1.27e-5 m): 60 Hz raises the fundamental's peak
+    by about 10 % at 2250 rpm and has no visible effect from 5000 rpm on; the 1000 Hz amplification
+    falls as the speed rises (the paper's factors 4, 2, 1.5, 1 are not reproduced exactly)."""
+    import flexmb
+    from pathlib import Path
+    scen = Path(__file__).resolve().parents[1] / "scenarios"
+
+    def peak(name, rpm):
+        sc = flexmb.load(scen / name, overrides={"drivers.spin.speed": f"{rpm} rpm", "solver.rtol": "1e-8"})
+        return np.abs(flexmb.simulate(sc)["shaft"].coordinate("y.1")).max()
+
+    ratio60 = {rpm: peak("shaft_base_60hz.yaml", rpm) / peak("shaft_const_2250.yaml", rpm) for rpm in (2250, 5000)}
+    assert 1.05 < ratio60[2250] < 1.15, ratio60          # measured 1.107
+    assert ratio60[5000] < 1.03, ratio60                  # measured 1.013
+    amp = [peak("shaft_base.yaml", rpm) / peak("shaft_const_2250.yaml", rpm) for rpm in (2250, 5000, 10000, 25000)]
+    assert all(a > b for a, b in zip(amp, amp[1:])), amp  # measured 2.10, 1.32, 1.08, 1.01
+    assert amp[0] > 1.5 and amp[-1] < 1.05, amp
