@@ -157,6 +157,6 @@ def volume_rule(geometry: Geometry, *, max_wavenumber: float,
     n_x, n_s = x.size, w_s.size
     points = np.empty((n_x, n_s, 3))
     points[:, :, 0] = x[:, None]
-    points[:, :, 1:] = yz[None, :, :]
+    points[:, :, 1:] = yz[None, :, :] + np.asarray(geometry.section.offset, float)   # centroid off the axis
     weights = np.outer(w_x, w_s)
     return points.reshape(n_x * n_s, 3), weights.ravel()

@@ -24,12 +24,17 @@ from .bodies.ffr import FFRBody, FFRInvariants, cross
 from .errors import ModelError
 from .kinematics.drivers import Driver, make_driver
 from .kinematics.pinmodel import Skeleton
-from .scenario.spec import BodySpec, JointType, Scenario
+from .scenario.spec import BodySpec, Formulation, JointType, Scenario
 
 
 # ---------------------------------------------------------------------------------------- bodies
-def build_body(spec: BodySpec) -> tuple[FFRBody, tuple[str, ...]]:
-    """The FFR body of a body description and its elastic coordinate names."""
+def build_body(spec: BodySpec):
+    """The body model of a body description and its elastic coordinate names.
+
+    Flexible bodies: the FFR body (``formulation: multibody``) or the classical gyroscopic beam
+    (``formulation: classical``) on the same shape functions; point masses join the volume rule as
+    weighted points; ``rotary_inertia: consistent`` adds the second-order invariants Γ.
+    """
     from .quadrature import volume_rule
     if spec.kind == "rigid" and spec.inertia is not None:
         ri = spec.inertia
@@ -43,10 +48,20 @@ def build_body(spec: BodySpec) -> tuple[FFRBody, tuple[str, ...]]:
         return FFRBody(inv), ()
     from .shapes import BeamShapeSet
     shapes = BeamShapeSet(spec.shapes, spec.geometry, spec.material)
+    if spec.formulation is Formulation.CLASSICAL:
+        from .bodies.classical import ClassicalBeam
+        if spec.point_masses:
+            raise ModelError(f"body {spec.name!r}: point_masses are not part of the classical formulation")
+        return ClassicalBeam(shapes, damping=spec.damping), tuple(shapes.names)
     pts, wts = volume_rule(spec.geometry, max_wavenumber=shapes.max_wavenumber)
+    mw = wts * spec.material.density
+    if spec.point_masses:
+        pts = np.vstack([pts] + [pm.position[None, :] for pm in spec.point_masses])
+        mw = np.concatenate([mw, [pm.mass for pm in spec.point_masses]])
     S = shapes.evaluate(pts)
-    inv = FFRInvariants.from_quadrature(pts, wts, spec.material.density, S, shapes.stiffness())
-    return FFRBody(inv), tuple(shapes.names)
+    inv = FFRInvariants.from_quadrature(pts, mw, 1.0, S, shapes.stiffness(),
+                                        shapes.second_order_work if shapes.has_second_order else None)
+    return FFRBody(inv, damping=spec.damping), tuple(shapes.names)
 
 
 # ---------------------------------------------------------------------------------------- system
@@ -105,6 +120,13 @@ class System:
         self._v = np.zeros(self.skel.nv)
         self._a = np.zeros(self.skel.nv)
         self.prescribed = self.nv_u == 0
+        if not self.prescribed:
+            for s in self.flex_slots:
+                if not isinstance(s.body, FFRBody) or s.body.inv.Gamma is not None:
+                    raise ModelError(
+                        f"body {s.name!r}: the classical formulation and rotary_inertia: consistent need a "
+                        "prescribed reference motion (every joint between the world and the body driven); "
+                        f"undriven joints: {', '.join(ji.name for ji in self.free_joints)}")
         self.rhs = self._rhs_prescribed if self.prescribed else self._rhs_coupled
 
     # ------------------------------------------------------------------ state helpers
@@ -214,7 +236,7 @@ class System:
             if g is not None:
                 Qb += body.gravity_force(qf, skel.frame_rotation(s.frame_id).T @ g)
             if body.n_f:
-                Qb[6:] += body.elastic_force(qf, qdf)
+                Qb[6:] += body.elastic_force(qf, qdf, V[3:])
             rhs_b = Qb - Mb[:, :6] @ Ad
             fs = slice(nu + s.sl.start, nu + s.sl.stop)
             Mrr, Mrf = Mb[:6, :6], Mb[:6, 6:]

@@ -235,3 +235,57 @@ def vector_to_si(value, kind: Kind | str, n: int = 3) -> np.ndarray:
         except ValueError as e:
             raise ValueError(f"item {i}: {e}") from None
     return out
+
+
+def speeds_to_si(value) -> np.ndarray:
+    """Angular speeds (rad/s) from a speed list or range.
+
+    ``"0:25000:51 rpm"`` is a range start:stop:count (both ends included, the unit applying to
+    both); ``"0, 2250, 10000 rpm"`` a list whose trailing unit applies to bare numbers; a YAML list
+    of quantities (``[0, 2250 rpm, 250 rad/s]``) or a single quantity also work.
+
+    Raises
+    ------
+    ValueError
+        ``expected a speed list ('0, 2250, 10000 rpm') or range ('0:25000:51 rpm'), got '...'``.
+    """
+    def fail(detail=""):
+        return ValueError("expected a speed list (e.g. '0, 2250, 10000 rpm') or range "
+                          f"(e.g. '0:25000:51 rpm'){detail}, got {show_value(value)}")
+
+    if isinstance(value, (list, tuple)):
+        if not value:
+            raise fail()
+        try:
+            return np.array([to_si(v, Kind.ANGULAR_SPEED) for v in value])
+        except ValueError as e:
+            raise fail(f" ({e})") from None
+    if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+        raise fail()
+    if isinstance(value, (int, float)):
+        return np.array([to_si(value, Kind.ANGULAR_SPEED)])
+    text = value.strip()
+    m = re.match(r"^(.*?)\s*([A-Za-z/][A-Za-z0-9_/^*. ]*)?$", text)
+    body, unit = (m.group(1), m.group(2)) if m else (text, None)
+    unit = (unit or "").strip()
+
+    def one(num: str) -> float:
+        num = num.strip()
+        return to_si(f"{num} {unit}" if unit and _NUMBER.match(num) and not _NUMBER.match(num).group(2)
+                     else num, Kind.ANGULAR_SPEED)
+
+    try:
+        if ":" in body:
+            parts = body.split(":")
+            if len(parts) != 3:
+                raise fail()
+            a, b = one(parts[0]), one(parts[1])
+            n = int(parts[2].strip())
+            if n < 1 or (n == 1 and a != b):
+                raise fail(" (count >= 2 for a range)")
+            return np.linspace(a, b, n)
+        return np.array([one(x) for x in body.split(",") if x.strip()] or [one(body)])
+    except ValueError as e:
+        if str(e).startswith("expected a speed list"):
+            raise
+        raise fail(f" ({e})") from None

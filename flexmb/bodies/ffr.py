@@ -62,12 +62,28 @@ def skew(a: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
+def gamma_fields(u0: np.ndarray) -> np.ndarray:
+    """The 15 unit fields of the zeroth-order reference acceleration a0(ū0) = a + ᾱ × ū0 + ω̃² ū0,
+    per coefficient: e_i (for a_i), ẽ_k ū0 (for ᾱ_k), e_i ū0_j (for W_ij = (ω̃²)_ij, i-major);
+    shape (15, n_p, 3)."""
+    n = len(u0)
+    F = np.zeros((15, n, 3))
+    for i in range(3):
+        F[i, :, i] = 1.0
+        F[3 + i] = np.cross(np.eye(3)[i], u0)
+        for j in range(3):
+            F[6 + 3 * i + j, :, i] = u0[:, j]
+    return F
+
+
 @dataclass(frozen=True)
 class FFRInvariants:
     """Volume integrals of the body (SI units). Shapes: n_f elastic coordinates.
 
     mass (kg); c0 (3,) kg m; J0 (3, 3) kg m^2; Sbar (3, n_f) kg; h0 (3, 3, n_f) kg m;
     H (3, 3, n_f, n_f) kg; m_ff (n_f, n_f) kg; k_ff (n_f, n_f) N/m.
+    Gamma (15, n_f, n_f) or None: work of the reference acceleration field on second-order
+    displacements ū2 = ½ qᵀ𝒮q, Γ[f] = ∫ρ F_f·𝒮 dV for the fields F of ``GAMMA_FIELDS``.
     """
     mass: float
     c0: np.ndarray
@@ -77,6 +93,7 @@ class FFRInvariants:
     H: np.ndarray
     m_ff: np.ndarray
     k_ff: np.ndarray
+    Gamma: np.ndarray | None = None
 
     @property
     def n_f(self) -> int:
@@ -84,11 +101,13 @@ class FFRInvariants:
 
     @classmethod
     def from_quadrature(cls, points: np.ndarray, weights: np.ndarray, density: float | np.ndarray,
-                        S: np.ndarray, k_ff: np.ndarray) -> "FFRInvariants":
+                        S: np.ndarray, k_ff: np.ndarray, second_order=None) -> "FFRInvariants":
         """Invariants from a volume rule.
 
         points (n_p, 3) body coordinates ū0 (m); weights (n_p,) volume weights (m^3);
-        density scalar or (n_p,) (kg/m^3); S (n_p, 3, n_f) shape matrices; k_ff (n_f, n_f).
+        density scalar or (n_p,) (kg/m^3); S (n_p, 3, n_f) shape matrices; k_ff (n_f, n_f);
+        second_order: None, or a callable ``(points, mass_weights, fields) -> Γ`` (a shape set's
+        ``second_order_work``) for shape sets with second-order displacements.
         """
         rw = np.asarray(weights, float) * density                      # (n_p,) kg
         u0 = np.asarray(points, float)
@@ -103,7 +122,8 @@ class FFRInvariants:
         H = (Sw.T @ S.reshape(len(rw), 3 * n_f)).reshape(3, n_f, 3, n_f).transpose(0, 2, 1, 3)
         H = 0.5 * (H + H.transpose(1, 0, 3, 2))                       # exact symmetry H[i,j] = H[j,i]^T
         m_ff = H[0, 0] + H[1, 1] + H[2, 2]
-        return cls(mass, c0, J0, Sbar, h0, np.ascontiguousarray(H), m_ff, np.asarray(k_ff, float))
+        Gamma = None if second_order is None else second_order(u0, rw, gamma_fields(u0))
+        return cls(mass, c0, J0, Sbar, h0, np.ascontiguousarray(H), m_ff, np.asarray(k_ff, float), Gamma)
 
     @classmethod
     def rigid(cls, mass: float, com: np.ndarray, inertia_com: np.ndarray) -> "FFRInvariants":
@@ -116,54 +136,48 @@ class FFRInvariants:
         return cls(float(mass), mass * com, J0, z((3, 0)), z((3, 3, 0)), z((3, 3, 0, 0)), z((0, 0)), z((0, 0)))
 
 
-class FFRBody:
-    """The FFR equations of one body, assembled from its invariants (model part, immutable)."""
+def first_frequency(inv: FFRInvariants) -> float:
+    """Lowest natural frequency (rad/s) of the non-rotating body's elastic coordinates."""
+    import scipy.linalg
+    return float(np.sqrt(max(scipy.linalg.eigh(inv.k_ff, inv.m_ff, eigvals_only=True)[0], 0.0)))
 
-    def __init__(self, inv: FFRInvariants, damping: np.ndarray | None = None):
-        self.inv = inv
-        n = inv.n_f
-        self.n_f = n
-        self.D = np.zeros((n, n)) if damping is None else np.asarray(damping, float)
-        H, h0 = inv.H, inv.h0
-        # G[k] = ∫ρ Sᵀ ẽ_k S (skew, n_f x n_f) and g0[k] = ∫ρ Sᵀ ẽ_k ū0 (n_f): Coriolis and Euler terms
-        self.G = np.einsum("kij,ijab->kab", SKEW_BASIS, H)
-        self.g0 = np.einsum("kij,ija->ka", SKEW_BASIS, h0)
-        # Levi-Civita weights for I_θf[k] = eps_kij N[j, i]
-        self._eps = -SKEW_BASIS  # eps_kij = -(ẽ_k)_ij
-        self._build_linear_form()
 
-    # ------------------------------------------------------------------ prescribed reference motion
-    def _build_linear_form(self) -> None:
-        """Precompute Z with m_ff q̈ = (c · Z) [1, q_f, q̇_f] for prescribed reference motion.
+def damping_coefficients(damping, inv: FFRInvariants) -> tuple[float, float]:
+    """(β, γ): external mass-proportional β = 2 ζ_e ω_1 (1/s) and internal stiffness-proportional
+    γ = 2 ζ_i / ω_1 (s), with ω_1 the first natural frequency of the non-rotating body."""
+    if damping is None or (damping.external_ratio == 0 and damping.internal_ratio == 0):
+        return 0.0, 0.0
+    w1 = first_frequency(inv)
+    return 2.0 * damping.external_ratio * w1, 2.0 * damping.internal_ratio / w1
 
-        Coefficients c (16,): [1, a_eff (3), ᾱ (3), W_xx, W_yy, W_zz, W_xy, W_xz, W_yz, 2ω̄ (3)],
-        a_eff = v̄̇ + ω̃ v̄ − Aᵀ g (= Aᵀ(R̈ − g)),  W = ω̃².  The flexible equation is
 
-        m_ff q̈ = −k q − D q̇ − S̄ᵀ a_eff − Σ_k ᾱ_k (g0_k + G_k q) − Σ_ij W_ij (h0_ij + H_ij q) − 2 Σ_k ω̄_k G_k q̇
-        """
+class LinearFormBody:
+    """A body whose elastic equation under prescribed reference motion is the linear form
+
+        m_ff q̈ = (c · Z) [1, q_f, q̇_f],
+
+    c (16,) = [1, a_eff (3), ᾱ (3), W_xx, W_yy, W_zz, W_xy, W_xz, W_yz, 2ω̄ (3)] from the frame motion
+    (``coefficients``). Subclasses set ``n_f``, ``m_ff`` and pass the tensor Z (16, n_f, 1 + 2 n_f)
+    to ``_finish_linear_form``.
+    """
+    n_f: int
+    m_ff: np.ndarray
+
+    def _finish_linear_form(self, Z: np.ndarray) -> None:
         n = self.n_f
-        inv = self.inv
-        Z = np.zeros((16, n, 1 + 2 * n))
-        Z[0, :, 1:1 + n] = -inv.k_ff
-        Z[0, :, 1 + n:] = -self.D
-        for i in range(3):
-            Z[1 + i, :, 0] = -inv.Sbar[i]
-            Z[4 + i, :, 0] = -self.g0[i]
-            Z[4 + i, :, 1:1 + n] = -self.G[i]
-            Z[13 + i, :, 1 + n:] = -self.G[i]
-        for r, (i, j) in enumerate(_SYM_PAIRS):
-            if i == j:
-                Z[7 + r, :, 0] = -inv.h0[i, i]
-                Z[7 + r, :, 1:1 + n] = -inv.H[i, i]
-            else:
-                Z[7 + r, :, 0] = -(inv.h0[i, j] + inv.h0[j, i])
-                Z[7 + r, :, 1:1 + n] = -(inv.H[i, j] + inv.H[j, i])
+        self.Z3 = Z
         self.Z = Z.reshape(16, -1)                                    # m_ff q̈ form
         if n:
-            Minv = np.linalg.inv(inv.m_ff)
+            Minv = np.linalg.inv(self.m_ff)
             self.Zm = np.einsum("ab,kbc->kac", Minv, Z).reshape(16, -1)   # q̈ form
         else:
             self.Zm = self.Z
+
+    def linear_matrices(self, c: np.ndarray):
+        """(f0, C, K) with m_ff q̈ = f0 − C q̇ − K q for the coefficients c."""
+        n = self.n_f
+        A = (c @ self.Z).reshape(n, 1 + 2 * n)
+        return A[:, 0], -A[:, 1 + n:], -A[:, 1:1 + n]
 
     @staticmethod
     def coefficients(v: np.ndarray, w: np.ndarray, dv: np.ndarray, dw: np.ndarray,
@@ -200,6 +214,63 @@ class FFRBody:
         n = self.n_f
         A = (c @ self.Z).reshape(n, 1 + 2 * n)
         return A[:, 0] + A[:, 1:1 + n] @ q + A[:, 1 + n:] @ qd
+
+
+class FFRBody(LinearFormBody):
+    """The FFR equations of one body, assembled from its invariants (model part, immutable).
+
+    damping: ``Damping`` ratios (external, stationary, mass-proportional β; internal, rotating,
+    stiffness-proportional γ), see ``damping_coefficients``.
+    """
+
+    def __init__(self, inv: FFRInvariants, damping=None):
+        self.inv = inv
+        n = inv.n_f
+        self.n_f = n
+        self.m_ff = inv.m_ff
+        self.beta, self.gamma = damping_coefficients(damping, inv) if n else (0.0, 0.0)
+        self.D = self.gamma * inv.k_ff + self.beta * inv.m_ff
+        H, h0 = inv.H, inv.h0
+        # G[k] = ∫ρ Sᵀ ẽ_k S (skew, n_f x n_f) and g0[k] = ∫ρ Sᵀ ẽ_k ū0 (n_f): Coriolis and Euler terms
+        self.G = np.einsum("kij,ijab->kab", SKEW_BASIS, H)
+        self.g0 = np.einsum("kij,ija->ka", SKEW_BASIS, h0)
+        # Levi-Civita weights for I_θf[k] = eps_kij N[j, i]
+        self._eps = -SKEW_BASIS  # eps_kij = -(ẽ_k)_ij
+        self._build_linear_form()
+
+    # ------------------------------------------------------------------ prescribed reference motion
+    def _build_linear_form(self) -> None:
+        """Precompute Z with m_ff q̈ = (c · Z) [1, q_f, q̇_f] for prescribed reference motion.
+
+        The flexible equation (a_eff = v̄̇ + ω̃ v̄ − Aᵀ g = Aᵀ(R̈ − g), W = ω̃²) is
+
+        m_ff q̈ = −k q − D q̇ − S̄ᵀ a_eff − Σ_k ᾱ_k (g0_k + G_k q) − Σ_ij W_ij (h0_ij + H_ij q) − 2 Σ_k ω̄_k G_k q̇
+                  − β Σ_k ω̄_k G_k q                      (external damping of the inertial deflection rate)
+                  − Γ(a0) q                              (second-order shapes: Γ of the field a0(ū0))
+        """
+        n = self.n_f
+        inv = self.inv
+        Z = np.zeros((16, n, 1 + 2 * n))
+        Q, V = slice(1, 1 + n), slice(1 + n, 1 + 2 * n)
+        Z[0, :, Q] = -inv.k_ff
+        Z[0, :, V] = -self.D
+        Gam = inv.Gamma if inv.Gamma is not None else np.zeros((15, n, n))
+        for i in range(3):
+            Z[1 + i, :, 0] = -inv.Sbar[i]
+            Z[1 + i, :, Q] = -Gam[i]
+            Z[4 + i, :, 0] = -self.g0[i]
+            Z[4 + i, :, Q] = -self.G[i] - Gam[3 + i]
+            Z[13 + i, :, V] = -self.G[i]
+            Z[13 + i, :, Q] = -0.5 * self.beta * self.G[i]
+        for r, (i, j) in enumerate(_SYM_PAIRS):
+            gij, gji = Gam[6 + 3 * i + j], Gam[6 + 3 * j + i]
+            if i == j:
+                Z[7 + r, :, 0] = -inv.h0[i, i]
+                Z[7 + r, :, Q] = -inv.H[i, i] - gij
+            else:
+                Z[7 + r, :, 0] = -(inv.h0[i, j] + inv.h0[j, i])
+                Z[7 + r, :, Q] = -(inv.H[i, j] + inv.H[j, i]) - gij - gji
+        self._finish_linear_form(Z)
 
     # ------------------------------------------------------------------ full partitioned system
     def _N(self, q):
@@ -263,9 +334,12 @@ class FFRBody:
         St = self.first_moment(q)
         return np.concatenate([inv.mass * g_body, cross(St, g_body), inv.Sbar.T @ g_body])
 
-    def elastic_force(self, q, qd):
-        """−k_ff q_f − D q̇_f (n_f,)."""
-        return -(self.inv.k_ff @ q) - self.D @ qd
+    def elastic_force(self, q, qd, omega=None):
+        """−k_ff q_f − D q̇_f (− β Σ_k ω̄_k G_k q_f with external damping and ω̄ given) (n_f,)."""
+        f = -(self.inv.k_ff @ q) - self.D @ qd
+        if self.beta and omega is not None:
+            f -= self.beta * (np.tensordot(omega, self.G, 1) @ q)
+        return f
 
     # ------------------------------------------------------------------ diagnostics
     def kinetic_energy(self, q, w):

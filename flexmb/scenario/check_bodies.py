@@ -5,10 +5,12 @@ import numpy as np
 
 from ..units import Kind, show_value
 from .check import ABSENT, Checker
-from .spec import (BeamModes, BodySpec, Boundary, Geometry, Material, RigidInertia,
-                   RotaryInertia, Section)
+from .spec import (BeamModes, BodySpec, Boundary, Damping, Formulation, Geometry, Material,
+                   PointMass, RigidInertia, RotaryInertia, Section)
 
-BODY_KEYS = ("model", "kind", "geometry", "material", "shapes", "mass", "com", "inertia")
+BODY_KEYS = ("model", "kind", "geometry", "material", "shapes", "mass", "com", "inertia",
+             "formulation", "damping", "point_masses")
+FLEXIBLE_ONLY = ("formulation", "damping", "point_masses")
 BEAM_MODES_KEYS = ("boundary", "axial", "bending", "bending_directions", "rotary_inertia")
 
 
@@ -32,8 +34,18 @@ class BodyChecks(Checker):
             geometry = self.geometry(p + ("geometry",), m["geometry"]) if "geometry" in m else None
             material = self.material(p + ("material",), m["material"]) if "material" in m else None
             shapes = self.shapes(p + ("shapes",), m["shapes"]) if "shapes" in m else None
-            return BodySpec(name, "flexible", geometry, material, shapes)
+            formulation = self.choice(p + ("formulation",), m.get("formulation", ABSENT),
+                                      [f.value for f in Formulation], default="multibody")
+            damping = self.damping(p + ("damping",), m["damping"]) if "damping" in m else None
+            masses = self.point_masses(p + ("point_masses",), m.get("point_masses", ABSENT))
+            if formulation is None or masses is None or ("damping" in m and damping is None):
+                return None
+            return BodySpec(name, "flexible", geometry, material, shapes,
+                            formulation=Formulation(formulation), damping=damping, point_masses=masses)
         if kind == "rigid":
+            for k in FLEXIBLE_ONLY:
+                if k in m:
+                    self.err(p + (k,), "only for a flexible body", key=True)
             if "shapes" in m:
                 self.err(p + ("shapes",), "not allowed for a rigid body (it has no elastic "
                                           "coordinates)", key=True)
@@ -68,11 +80,17 @@ class BodyChecks(Checker):
         return Geometry(length, section)
 
     def section(self, p, raw) -> Section | None:
-        m = self.mapping(p, raw, ("circle", "annulus"))
+        m = self.mapping(p, raw, ("circle", "annulus", "offset"))
         if m is None:
             return None
-        if len(m) != 1:
-            got = " and ".join(m) if m else "none"
+        offset = self.vector(p + ("offset",), m.get("offset", ABSENT), Kind.LENGTH, n=2,
+                             default=np.zeros(2))
+        if offset is None:
+            return None
+        offset = (float(offset[0]), float(offset[1]))
+        shapes = [k for k in m if k != "offset"]
+        if len(shapes) != 1:
+            got = " and ".join(shapes) if shapes else "none"
             self.err(p, f"expected exactly one of circle, annulus, got {got}")
             return None
         if "circle" in m:
@@ -82,7 +100,7 @@ class BodyChecks(Checker):
                 return None
             d = self.qty(q + ("diameter",), c.get("diameter", ABSENT), Kind.LENGTH,
                          check="positive")
-            return None if d is None else Section("circle", d)
+            return None if d is None else Section("circle", d, 0.0, offset)
         if "annulus" in m:
             q = p + ("annulus",)
             a = self.mapping(q, m["annulus"], ("outer_diameter", "inner_diameter"),
@@ -100,7 +118,7 @@ class BodyChecks(Checker):
                          f"the outer diameter ({show_value(a['outer_diameter'])}), got "
                          f"{show_value(a['inner_diameter'])}")
                 return None
-            return Section("annulus", do, di)
+            return Section("annulus", do, di, offset)
         return None
 
     def material(self, p, raw) -> Material | None:
@@ -136,6 +154,42 @@ class BodyChecks(Checker):
                         f"got axial: {axial}, bending: {bending}")
             return None
         return BeamModes(Boundary(boundary), axial, bending, dirs, RotaryInertia(rotary))
+
+    def damping(self, p, raw) -> Damping | None:
+        m = self.mapping(p, raw, ("external", "internal"))
+        if m is None:
+            return None
+        ratios = {}
+        for k in ("external", "internal"):
+            if k not in m:
+                ratios[k] = 0.0
+                continue
+            r = self.mapping(p + (k,), m[k], ("ratio",), ("ratio",))
+            if r is None:
+                return None
+            x = self.qty(p + (k, "ratio"), r.get("ratio", ABSENT), Kind.DIMENSIONLESS, check="nonnegative")
+            if x is None:
+                return None
+            ratios[k] = x
+        return Damping(ratios["external"], ratios["internal"])
+
+    def point_masses(self, p, value):
+        if value is ABSENT:
+            return ()
+        if not isinstance(value, list):
+            self.err(p, f"expected a list of {{mass, position}} mappings, got {show_value(value)}")
+            return None
+        out = []
+        for i, item in enumerate(value):
+            m = self.mapping(p + (i,), item, ("mass", "position"), ("mass", "position"))
+            if m is None:
+                return None
+            mass = self.qty(p + (i, "mass"), m.get("mass", ABSENT), Kind.MASS, check="positive")
+            pos = self.vector(p + (i, "position"), m.get("position", ABSENT), Kind.LENGTH)
+            if mass is None or pos is None:
+                return None
+            out.append(PointMass(mass, pos))
+        return tuple(out)
 
     def bending_directions(self, p, value, bending):
         if value is ABSENT:

@@ -21,7 +21,13 @@ class Boundary(StrEnum):
 
 class RotaryInertia(StrEnum):
     NONE = "none"
-    LINEAR = "linear"  # the seed paper's S_t (eq. 34)
+    LINEAR = "linear"          # the seed paper's S_t (eq. 34): sections tilt, first order
+    CONSISTENT = "consistent"  # S_t plus the second-order inward motion of tilted sections
+
+
+class Formulation(StrEnum):
+    MULTIBODY = "multibody"    # the FFR body (eqs. 6-12)
+    CLASSICAL = "classical"    # the classical gyroscopic beam of eq. 5, in the body frame
 
 
 class JointType(StrEnum):
@@ -44,6 +50,7 @@ class Section:
     kind: str
     outer_diameter: float           # (m)
     inner_diameter: float = 0.0     # (m), 0 for a full circle
+    offset: tuple[float, float] = (0.0, 0.0)   # (m) centroid (y, z) off the body's x axis
 
 
 @dataclass(frozen=True)
@@ -78,6 +85,27 @@ class RigidInertia:
 
 
 @dataclass(frozen=True)
+class PointMass:
+    """A concentrated mass (kg) carried by a flexible body at a body point (m): an unbalance or a disk
+    treated as a point."""
+    mass: float
+    position: np.ndarray            # (3,)
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Viscous damping of the elastic coordinates, as ratios at the first elastic mode (ω_1).
+
+    external: stationary (non-rotating) damping proportional to mass, acting on the inertial velocity
+    of the deflection: force density −β ρ (S q̇ + ω̃ S q) in body axes, β = 2 ζ_e ω_1.
+    internal: rotating (material, Kelvin-Voigt) damping proportional to stiffness, acting on the
+    strain rate: −γ k_ff q̇, γ = 2 ζ_i / ω_1.
+    """
+    external_ratio: float = 0.0
+    internal_ratio: float = 0.0
+
+
+@dataclass(frozen=True)
 class BodySpec:
     name: str
     kind: str                       # 'flexible' | 'rigid'
@@ -85,6 +113,9 @@ class BodySpec:
     material: Material | None = None
     shapes: BeamModes | None = None          # flexible bodies only
     inertia: RigidInertia | None = None      # rigid bodies given by mass/com/inertia instead of geometry
+    formulation: Formulation = Formulation.MULTIBODY
+    damping: Damping | None = None
+    point_masses: tuple[PointMass, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -150,6 +181,14 @@ class OutputsSpec:
 
 
 @dataclass(frozen=True)
+class ModesSpec:
+    """Defaults of ``flexmb modes`` for a scenario: speeds (rad/s), frame and spin joint."""
+    speeds: tuple[float, ...] | None = None
+    frame: str = "body"
+    joint: str | None = None
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str
     description: str
@@ -163,6 +202,7 @@ class Scenario:
     gravity: np.ndarray | None = None   # (3,) m/s^2 in world axes, None = no gravity
     source: str = ""                 # path of the scenario file
     resolved_yaml: str = ""          # the merged scenario (models included, overrides applied) as YAML text
+    modes: ModesSpec | None = None
 
 
 def coordinate_names(modes: BeamModes) -> tuple[str, ...]:

@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 
-from ..units import Kind, show_value
+from ..units import Kind, show_value, speeds_to_si
 from . import spec
 from .check import ABSENT, rodrigues, suggest, unknown_message
 from .check_bodies import BodyChecks
@@ -17,7 +17,9 @@ _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
 _SCENARIO_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")
 
 TOP_KEYS = ("name", "description", "bodies", "joints", "drivers", "initial", "solver",
-            "outputs", "gravity")
+            "outputs", "gravity", "modes")
+MODES_KEYS = ("speeds", "frame", "joint")
+FRAMES = ("body", "inertial")
 JOINT_KEYS = ("type", "parent", "child", "axis", "origin")
 DRIVER_KINDS = tuple(k.value for k in DriverKind)
 SOLVER_METHODS = ("dop853",)
@@ -61,12 +63,14 @@ class Validator(BodyChecks):
         if gravity is not None:
             gravity = self.vector(("gravity",), gravity, Kind.ACCELERATION)
 
+        modes = self.modes(get("modes", None), joints_raw)
+
         if self.ctx.problems:
             return None
         return Scenario(name=name, description=description, bodies=bodies, joints=joints,
                         drivers=drivers, initial_bodies=initial_bodies,
                         initial_joints=initial_joints, solver=solver, outputs=outputs,
-                        gravity=gravity)
+                        gravity=gravity, modes=modes)
 
     def check_names(self, bodies_raw, joints_raw):
         rule = "letters, digits, '_' or '-', starting with a letter or '_'"
@@ -423,6 +427,26 @@ class Validator(BodyChecks):
         if None in (t_end, step, rtol, method):
             return None
         return SolverSpec(t_end, step, rtol, atol, method)
+
+    def modes(self, raw, joints_raw) -> spec.ModesSpec | None:
+        p = ("modes",)
+        if raw is None:
+            return None
+        m = self.mapping(p, raw, MODES_KEYS, none_ok=True)
+        if m is None:
+            return None
+        speeds = None
+        if "speeds" in m:
+            try:
+                speeds = tuple(float(x) for x in speeds_to_si(m["speeds"]))
+            except ValueError as e:
+                self.err(p + ("speeds",), str(e))
+        frame = self.choice(p + ("frame",), m.get("frame", ABSENT), FRAMES, default="body")
+        joint = m.get("joint", None)
+        if joint is not None and joint not in joints_raw:
+            self.err(p + ("joint",), unknown_message("joint", joint, list(joints_raw)))
+            joint = None
+        return spec.ModesSpec(speeds, frame or "body", joint)
 
     def outputs(self, raw) -> OutputsSpec | None:
         p = ("outputs",)

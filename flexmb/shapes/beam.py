@@ -351,17 +351,71 @@ class BeamShapeSet:
         phi = dphi = None
         if self.bending_modes:
             phi = np.stack([m.phi(x) for m in self.bending_modes], axis=1)
-            if self.rotary_inertia is RotaryInertia.LINEAR:
+            if self.rotary_inertia is not RotaryInertia.NONE:
                 dphi = np.stack([m.dphi(x) for m in self.bending_modes], axis=1)
         for cols, kind in self._blocks():
             if kind == "axial":
                 S[:, 0, cols] = np.stack([m.psi(x) for m in self.axial_modes], axis=1)
                 continue
-            row, coord = (1, p[:, 1]) if kind == "y" else (2, p[:, 2])
+            oy, oz = self.geometry.section.offset             # lever arm from the section centroid
+            row, coord = (1, p[:, 1] - oy) if kind == "y" else (2, p[:, 2] - oz)
             S[:, row, cols] = phi
             if dphi is not None:
                 S[:, 0, cols] = -coord[:, None] * dphi
         return S
+
+    @property
+    def has_second_order(self) -> bool:
+        """True if the shape set carries second-order displacements (``rotary_inertia: consistent``)."""
+        return self.rotary_inertia is RotaryInertia.CONSISTENT
+
+    def section_rotations(self, points) -> tuple[np.ndarray, np.ndarray]:
+        """Small rotation of the cross-section per unit coordinate and the lever arm of each point.
+
+        Returns psi (n_p, 3, n_f): rotation vector of the section through each point (y.k: (0, 0, φ_k'),
+        z.k: (0, −φ_k', 0), axial: 0), and s (n_p, 3): the point's position in its section relative to
+        the centroid, (0, y − o_y, z − o_z). To first order a point moves by ψ × s (the −y φ' terms of
+        ``evaluate``); to second order it also moves by ½ ψ × (ψ × s), towards the axis.
+        """
+        p = np.asarray(points, dtype=float)
+        x = p[:, 0]
+        oy, oz = self.geometry.section.offset
+        s = np.zeros_like(p)
+        s[:, 1] = p[:, 1] - oy
+        s[:, 2] = p[:, 2] - oz
+        psi = np.zeros((p.shape[0], 3, self.n_f))
+        if self.bending_modes:
+            dphi = np.stack([m.dphi(x) for m in self.bending_modes], axis=1)
+            for cols, kind in self._blocks():
+                if kind == "y":
+                    psi[:, 2, cols] = dphi
+                elif kind == "z":
+                    psi[:, 1, cols] = -dphi
+        return psi, s
+
+    def second_order_work(self, points, mass_weights, fields) -> np.ndarray:
+        """Γ[f] = ∫ρ F_f · 𝒮 dV (n_fields, n_f, n_f) for the second-order displacement ū2 = ½ qᵀ𝒮q.
+
+        ``fields`` (n_fields, n_p, 3) are vector fields over the points (e.g. the reference
+        acceleration of undeformed points per unit coefficient); ``mass_weights`` (n_p,) are ρ dV.
+        With ū2 = ½ ψ × (ψ × s), 𝒮_ab = sym(ψ_a × (ψ_b × s)) and, by ψ_a × (ψ_b × s) = ψ_b (ψ_a·s) −
+        s (ψ_a·ψ_b): F·𝒮_ab = sym[(F·ψ_b)(ψ_a·s) − (F·s)(ψ_a·ψ_b)]. Zero unless ``has_second_order``.
+        """
+        fields = np.asarray(fields, float)
+        out = np.zeros((fields.shape[0], self.n_f, self.n_f))
+        if not self.has_second_order:
+            return out
+        psi, s = self.section_rotations(points)
+        w = np.asarray(mass_weights, float)
+        ps = np.einsum("pia,pi->pa", psi, s)                           # ψ_a·s      (n_p, n_f)
+        for f, F in enumerate(fields):
+            pf = np.einsum("pia,pi->pa", psi, F)                       # F·ψ_b      (n_p, n_f)
+            fs = np.einsum("pi,pi->p", F, s)                           # F·s        (n_p,)
+            X = (ps * w[:, None]).T @ pf                               # ∫ (ψ_a·s)(F·ψ_b)
+            wf = w * fs
+            X -= sum((psi[:, i, :] * wf[:, None]).T @ psi[:, i, :] for i in range(3))
+            out[f] = 0.5 * (X + X.T)
+        return out
 
     def stiffness(self) -> np.ndarray:
         """Modal stiffness ``k_ff`` (n_f, n_f), symmetric, in N/m.

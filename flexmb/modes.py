@@ -1,0 +1,292 @@
+"""Linearisation about steady spin: M, C (gyroscopic/Coriolis + damping), K(ω) → eigenvalues,
+whirl frequencies, growth rates, Campbell diagrams, critical speeds.
+
+The matrices come from the same body code as the time simulation: every body's prescribed-motion
+linear form m_ff q̈ = (c·Z)[1, q_f, q̇_f] evaluated at the steady frame motion (Pinocchio kinematics
+with the drivers frozen), so at each speed only the 16 coefficients c change and the precomputed
+invariants are reused (no re-integration over the volume).
+
+Steady state: the chosen spin joint turns at the given speed; other rate drivers (speed, ramp_exp,
+spin_up) at their final speed for revolute joints and at rest for prismatic joints; harmonic drivers
+frozen at their offset (base motion off); gravity is left out (it is not steady in a spinning frame).
+
+Frames. Body frame: eigenvalues s of the first-order system, frequencies Im s ≥ 0. Inertial frame
+(axisymmetric rotors only): a body-frame mode ζ = q_y + i q_z ∝ e^{iσΩt} (σ = +1 forward, −1 backward
+relative to the spin, from its eigenvector) is e^{i(σΩ + ω)t} in the non-rotating frame, so its
+frequency there is |σΩ + ω|, forward if σΩ + ω > 0; growth rates are frame-independent.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ModelError
+from .kinematics.drivers import TWO_PI
+from .scenario.spec import DriverKind, JointType, Scenario
+from .system import System
+
+RATE_DRIVERS = (DriverKind.SPEED, DriverKind.RAMP_EXP, DriverKind.SPIN_UP)
+FRAMES = ("body", "inertial")
+
+
+@dataclass
+class LinearModel:
+    """M q̈ + C q̇ + K q = f0 about steady spin (n, n) each; names of the coordinates."""
+    speed: float
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    f0: np.ndarray
+    names: tuple[str, ...]
+
+    def state_matrix(self) -> np.ndarray:
+        n = len(self.M)
+        Minv = np.linalg.inv(self.M)
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ self.K, -Minv @ self.C]])
+
+
+@dataclass
+class Campbell:
+    """Whirl frequencies and growth rates against speed.
+
+    speeds (n_s,) rad/s; frequencies, growth_rates (n_s, m) rad/s and 1/s, NaN-padded where a speed
+    has fewer eigenvalues with Im s ≥ 0 (real pairs count twice); whirl (n_s, m): 'forward',
+    'backward' or '' (no bending content / not classified); critical_speeds: rad/s where the 1x line
+    crosses a forward-whirl branch (inertial frame).
+    """
+    frame: str
+    speeds: np.ndarray
+    frequencies: np.ndarray
+    growth_rates: np.ndarray
+    whirl: np.ndarray
+    critical_speeds: list = field(default_factory=list)
+    joint: str = ""
+    label: str = ""
+
+    def to_json(self) -> dict:
+        freqs, rates, whirl = [], [], []
+        for f, g, w in zip(self.frequencies, self.growth_rates, self.whirl):
+            ok = ~np.isnan(f)
+            freqs.append([float(x) for x in f[ok]])
+            rates.append([float(x) for x in g[ok]])
+            whirl.append([str(x) for x in w[ok]])
+        return {"frame": self.frame, "speeds_rad_s": [float(s) for s in self.speeds],
+                "frequencies_rad_s": freqs, "growth_rates_1_s": rates, "whirl": whirl,
+                "critical_speeds_rad_s": [float(c) for c in self.critical_speeds], "joint": self.joint}
+
+
+class Linearizer:
+    """Steady-spin linearisation of a scenario (model part: the System and the frozen drivers)."""
+
+    def __init__(self, scenario: Scenario, *, joint: str | None = None):
+        self.system = system = System(scenario)
+        if not system.prescribed:
+            raise ModelError("modes needs a prescribed reference motion: every joint between the world and "
+                             "the bodies driven; undriven joints: "
+                             + ", ".join(ji.name for ji in system.free_joints))
+        if not system.flex_slots:
+            raise ModelError("modes needs at least one flexible body")
+        spinning = [n for n, d in scenario.drivers.items()
+                    if d.kind in RATE_DRIVERS and scenario.joints[n].type is JointType.REVOLUTE]
+        if joint is None:
+            if len(spinning) != 1:
+                raise ModelError("modes: expected exactly one driven revolute joint with a speed driver to sweep, "
+                                 f"found {spinning or 'none'}; name one with --joint")
+            joint = spinning[0]
+        elif joint not in scenario.joints or scenario.joints[joint].type is not JointType.REVOLUTE:
+            raise ModelError(f"modes: --joint {joint!r} is not a revolute joint of the scenario; "
+                             f"revolute joints: {[n for n, j in scenario.joints.items() if j.type is JointType.REVOLUTE]}")
+        self.joint = joint
+        skel = system.skel
+        self._q = skel.neutral()
+        self._v = np.zeros(skel.nv)
+        self._iv = skel.joints[joint].idx_v
+        for drv, iq, iv in system.drivers:
+            p = drv.params
+            if drv.kind is DriverKind.HARMONIC:
+                self._q[iq] = p.get("offset", 0.0)
+            elif scenario.joints[drv.joint].type is JointType.REVOLUTE:
+                self._v[iv] = p.get("speed", p.get("final_speed", 0.0))
+        self.names = tuple(n for s in system.flex_slots for n in s.names)
+        self.n = system.n_f
+
+    def coefficients(self, speed: float) -> list[np.ndarray]:
+        """The linear-form coefficients c (16,) of each flexible body at steady spin ``speed``."""
+        skel = self.system.skel
+        v = self._v.copy()
+        v[self._iv] = speed
+        skel.kinematics(self._q, v, np.zeros(skel.nv))
+        out = []
+        for s in self.system.flex_slots:
+            V, Ad = skel.frame_motion(s.frame_id)
+            out.append(s.body.coefficients(V[:3], V[3:], Ad[:3], Ad[3:]))
+        return out
+
+    def linear_model(self, speed: float) -> LinearModel:
+        n = self.n
+        M, C, K, f0 = (np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)), np.zeros(n))
+        for s, c in zip(self.system.flex_slots, self.coefficients(speed)):
+            b = s.body
+            fb, Cb, Kb = b.linear_matrices(c)
+            M[s.sl, s.sl], C[s.sl, s.sl], K[s.sl, s.sl], f0[s.sl] = b.m_ff, Cb, Kb, fb
+        return LinearModel(speed, M, C, K, f0, self.names)
+
+    # ------------------------------------------------------------------ whirl direction
+    def _yz_pairs(self):
+        """Index pairs (y.k, z.k) of the coordinates, per flexible body."""
+        pairs = []
+        for s in self.system.flex_slots:
+            for i, nm in enumerate(s.names):
+                if nm.startswith("y."):
+                    zn = "z." + nm[2:]
+                    if zn in s.names:
+                        pairs.append((s.sl.start + i, s.sl.start + s.names.index(zn)))
+        return np.array(pairs, int).reshape(-1, 2)
+
+    def check_axisymmetric(self) -> None:
+        """The inertial-frame transform needs M, C, K commuting with a 90° turn about the spin axis."""
+        lm = self.linear_model(0.0)
+        n = self.n
+        P = np.zeros((n, n))
+        paired = set()
+        for iy, iz in self._yz_pairs():
+            P[iz, iy], P[iy, iz] = 1.0, -1.0
+            paired |= {iy, iz}
+        for i in range(n):
+            if i not in paired:
+                if self.names[i].startswith(("y.", "z.")):
+                    raise ModelError("the inertial frame needs an axisymmetric rotor: bending in both y and z "
+                                     f"(coordinate {self.names[i]!r} has no partner)")
+                P[i, i] = 1.0
+        for name, X in (("mass", lm.M), ("stiffness", lm.K), ("damping", lm.C)):
+            scale = np.abs(X).max() or 1.0
+            if np.abs(P.T @ X @ P - X).max() > 1e-9 * scale:
+                raise ModelError(f"the inertial frame needs an axisymmetric rotor; the {name} matrix is not "
+                                 "invariant under a 90 degree turn about the spin axis")
+
+    def eigen(self, speed: float):
+        """Eigenvalues s (2n,) and the whirl sense σ (+1 forward, −1 backward, 0 none) in the body frame."""
+        A = self.linear_model(speed).state_matrix()
+        s, X = np.linalg.eig(A)
+        n = self.n
+        Q = X[:n]
+        pairs = self._yz_pairs()
+        sigma = np.zeros(len(s))
+        if len(pairs):
+            Y, Zc = Q[pairs[:, 0]], Q[pairs[:, 1]]
+            bend = (np.abs(Y) ** 2 + np.abs(Zc) ** 2).sum(0)
+            tot = (np.abs(Q) ** 2).sum(0)
+            # ζ = q_y + i q_z ∝ e^{+iΩt} (forward) gives Im(conj(Y) Z) < 0 for s = +iΩ
+            w = np.imag(np.conj(Y) * Zc).sum(0) / np.maximum(bend, 1e-300)
+            sgn = np.sign(s.imag)
+            sigma = np.where(bend > 0.5 * tot, -np.sign(w) * np.where(sgn == 0, 1.0, sgn), 0.0)
+            sigma = np.where(np.abs(w) < 1e-6, 0.0, sigma)
+            self._bending = bend > 0.5 * tot
+        else:
+            self._bending = np.zeros(len(s), bool)
+        return s, sigma
+
+
+def modes(scenario: Scenario, speeds=None, frame: str = "body", *, joint: str | None = None,
+          label: str = "") -> Campbell:
+    """Campbell data of a scenario: frequencies (rad/s) and growth rates (1/s) at each speed.
+
+    speeds: rad/s array, or a spec string ('0:25000:51 rpm', '0, 2250 rpm'); default: the
+    scenario's ``modes.speeds``. frame: 'body' or 'inertial'.
+    """
+    from .units import speeds_to_si
+    if frame not in FRAMES:
+        raise ModelError(f"frame: expected one of {', '.join(FRAMES)}, got {frame!r}")
+    if speeds is None:
+        if scenario.modes is None or scenario.modes.speeds is None:
+            raise ModelError("modes: no speeds given (use --speeds or the scenario's modes.speeds)")
+        speeds = np.asarray(scenario.modes.speeds, float)
+    elif isinstance(speeds, (str, list, tuple)) and not (isinstance(speeds, (list, tuple))
+                                                          and all(isinstance(x, (int, float)) for x in speeds)):
+        speeds = speeds_to_si(speeds)
+    speeds = np.atleast_1d(np.asarray(speeds, float))
+    joint = joint or (scenario.modes.joint if scenario.modes else None)
+    lin = Linearizer(scenario, joint=joint)
+    if frame == "inertial":
+        lin.check_axisymmetric()
+    eps = 1e-9 * max(float(np.abs(speeds).max()), 1.0)
+    rows = []
+    for w in speeds:
+        f, g, lab = _row(lin, float(w), frame)
+        if w == 0.0:       # y/z pairs are degenerate at rest: whirl senses from a tiny speed
+            lab = _row(lin, eps, frame)[2]
+        rows.append((f, g, lab))
+    m = max(len(r[0]) for r in rows)
+    F = np.full((len(speeds), m), np.nan)
+    G = np.full((len(speeds), m), np.nan)
+    Wh = np.full((len(speeds), m), "", dtype=object)
+    for i, (f, g, lab) in enumerate(rows):
+        F[i, :len(f)], G[i, :len(g)], Wh[i, :len(lab)] = f, g, lab
+    camp = Campbell(frame, speeds, F, G, Wh, joint=lin.joint, label=label)
+    camp.critical_speeds = critical_speeds(lin, speeds) if lin._yz_pairs().size else []
+    return camp
+
+
+def _row(lin: Linearizer, w: float, frame: str):
+    """Frequencies, growth rates and whirl labels at speed w, sorted by frequency then growth."""
+    s, sigma = lin.eigen(w)
+    keep = s.imag >= -1e-9 * max(1.0, np.abs(s).max())
+    s, sigma, bending = s[keep], sigma[keep], lin._bending[keep]
+    f = np.abs(s.imag)
+    direction = sigma
+    if frame == "inertial" and w != 0.0:
+        direction = np.where(bending, np.sign(sigma * f + w), 0.0)
+        f = np.where(bending, np.abs(sigma * f + w), f)
+    order = np.lexsort((s.real, f))
+    labels = np.where(direction[order] > 0, "forward", np.where(direction[order] < 0, "backward", ""))
+    return f[order], s.real[order], labels
+
+
+def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
+    """Speeds (rad/s) where the 1x line crosses a forward-whirl branch in the inertial frame,
+    by sign changes of (k-th forward frequency − speed) on the grid refined by bisection."""
+    try:
+        lin.check_axisymmetric()
+    except ModelError:
+        return []
+
+    def forward(w):
+        s, sigma = lin.eigen(float(w))
+        keep = (s.imag >= 0) & lin._bending
+        f = np.abs(sigma[keep] * np.abs(s.imag[keep]) + w)
+        fw = np.sign(sigma[keep] * np.abs(s.imag[keep]) + w) > 0
+        return np.sort(f[fw])
+
+    out = []
+    if len(speeds) < 2:
+        return out
+    speeds = np.where(speeds == 0.0, 1e-9 * max(float(np.abs(speeds).max()), 1.0), speeds)
+    grid = [forward(w) - w for w in speeds]
+    k_max = min(len(g) for g in grid)
+    for k in range(k_max):
+        for i in range(len(speeds) - 1):
+            a, b = grid[i][k], grid[i + 1][k]
+            if a == 0:
+                out.append(float(speeds[i]))
+            elif a * b < 0:
+                lo, hi = float(speeds[i]), float(speeds[i + 1])
+                flo = a
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    fm = forward(mid)
+                    if len(fm) <= k:
+                        break
+                    fm = fm[k] - mid
+                    if fm * flo > 0:
+                        lo, flo = mid, fm
+                    else:
+                        hi = mid
+                    if hi - lo < 1e-10 * max(hi, 1.0):
+                        break
+                out.append(0.5 * (lo + hi))
+    return sorted(set(round(c, 9) for c in out))
+
+
+def rpm(w):
+    return np.asarray(w) * 60.0 / TWO_PI
