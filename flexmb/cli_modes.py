@@ -1,0 +1,105 @@
+"""``flexmb modes``: linearise about steady spin, print whirl frequencies and growth rates, write a
+Campbell diagram and a stability plot."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+TWO_PI = 2.0 * np.pi
+
+
+def add_parser(verbs) -> None:
+    p = verbs.add_parser(
+        "modes", help="whirl frequencies, growth rates and Campbell diagrams about steady spin",
+        description="Linearise the scenario about steady spin at each speed (drivers frozen at that speed, "
+                    "base motion off) and print whirl frequencies (rad/s) and growth rates (1/s).")
+    p.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
+    p.add_argument("--speeds", metavar="SPEC", default=None,
+                   help="a list ('0, 2250, 10000 rpm') or a range start:stop:count ('0:25000:51 rpm'); "
+                        "default: the scenario's modes.speeds")
+    p.add_argument("--frame", choices=("body", "inertial"), default=None,
+                   help="body (rotating) frame, or inertial frame with forward/backward whirl (axisymmetric "
+                        "rotors); default: the scenario's modes.frame or body")
+    p.add_argument("--joint", default=None, help="the revolute joint whose speed is swept (default: the only "
+                                                   "driven spinning joint)")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="write campbell.png, stability.png and modes.json into DIR")
+    p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append", default=[],
+                   help="override a scenario key by its dotted path (repeatable)")
+    p.add_argument("--compare", metavar="KEY=VALUE[;KEY=VALUE]", action="append", default=[],
+                   help="add a variant of the scenario (overrides separated by ';') to the plots, "
+                        "e.g. 'bodies.shaft.formulation=classical' (repeatable)")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
+
+
+def run(args, load_scenario) -> int:
+    """Run the verb; errors propagate to the CLI's exit-code mapping."""
+    from .errors import ScenarioError
+    from .modes import modes
+    from .units import speeds_to_si
+    sc = load_scenario(args.scenario, list(args.overrides))
+    if args.speeds is not None:
+        try:
+            args.speeds = speeds_to_si(args.speeds)
+        except ValueError as e:
+            raise ScenarioError(f"--speeds: {e}") from None
+    frame = args.frame or (sc.modes.frame if sc.modes else "body")
+    camp = modes(sc, args.speeds, frame, joint=args.joint, label="this scenario" if args.compare else "")
+    camps = [camp]
+    for spec in args.compare:
+        ov = list(args.overrides) + [s.strip() for s in spec.split(";") if s.strip()]
+        variant = load_scenario(args.scenario, ov)
+        camps.append(modes(variant, camp.speeds, frame, joint=args.joint, label=spec))
+    data = camp.to_json()
+    if args.compare:
+        data["compare"] = [dict(c.to_json(), label=c.label) for c in camps[1:]]
+    if args.out:
+        from .viz.campbell import plot_campbell, plot_stability
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        title = f"{sc.name}: {sc.description}" if sc.description else sc.name
+        files = [plot_campbell(camps, out / "campbell.png", title=title),
+                 plot_stability(camps, out / "stability.png", title=title)]
+        (out / "modes.json").write_text(json.dumps(data, indent=1) + "\n")
+        files.append(out / "modes.json")
+    if args.json:
+        print(json.dumps(data))
+        return 0
+    print(format_table(camp, sc.name))
+    if args.out:
+        print("files written:")
+        for f in files:
+            print(f"  {f}")
+    return 0
+
+
+def format_table(camp, name: str, max_modes: int = 8) -> str:
+    lines = [f"{name}: {camp.frame}-frame whirl frequencies (rad/s) and growth rates (1/s), "
+             f"speed swept on joint '{camp.joint}'"]
+    m = min(camp.frequencies.shape[1], max_modes)
+    head = f"{'speed (rpm)':>12} " + " ".join(f"{'f' + str(k + 1):>10} {'g' + str(k + 1):>9}" for k in range(m))
+    lines.append(head)
+    for w, f, g, wh in zip(camp.speeds, camp.frequencies, camp.growth_rates, camp.whirl):
+        cells = []
+        for k in range(m):
+            if np.isnan(f[k]):
+                cells.append(f"{'':>10} {'':>9}")
+            else:
+                tag = {"forward": "F", "backward": "B"}.get(wh[k], " ")
+                cells.append(f"{f[k]:>9.2f}{tag} {g[k]:>9.3g}")
+        lines.append(f"{w * 60 / TWO_PI:>12.1f} " + " ".join(cells))
+    if camp.frequencies.shape[1] > m:
+        lines.append(f"({camp.frequencies.shape[1] - m} more per speed; --json or --out for all)")
+    lines.append("F/B: forward/backward whirl relative to the spin"
+                 + (" (inertial frame)" if camp.frame == "inertial" else " (shaft frame)"))
+    if camp.critical_speeds:
+        lines.append("critical speeds (1x line crosses a forward whirl branch): "
+                     + ", ".join(f"{c * 60 / TWO_PI:.1f} rpm ({c:.2f} rad/s)" for c in camp.critical_speeds))
+    unstable = np.nanmax(camp.growth_rates, axis=1) > 1e-9 * max(1.0, float(np.nanmax(camp.frequencies)))
+    if unstable.any():
+        lines.append("unstable at: " + ", ".join(f"{w * 60 / TWO_PI:.0f}" for w in camp.speeds[unstable]) + " rpm")
+    return "\n".join(lines)
+

@@ -1,0 +1,88 @@
+"""Campbell diagram and stability plot of ``flexmb.modes`` results (matplotlib, imported lazily)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+TWO_PI = 2.0 * np.pi
+_COLORS = ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:brown", "tab:olive")
+_MARK = {"forward": "^", "backward": "v", "": "o"}
+
+
+def _figure(size):
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=size, dpi=150)
+    return fig, fig.add_subplot(1, 1, 1)
+
+
+def plot_campbell(camps, path, *, title: str = "") -> Path:
+    """Whirl frequency (Hz, rad/s on the right) against speed (rpm) for one or more ``Campbell``s,
+    with the 1x line and the critical speeds (1x line crossing a forward-whirl branch) marked."""
+    fig, ax = _figure((9, 5.6))
+    top = 0.0
+    smax = max(float(np.max(c.speeds)) for c in camps) * 60 / TWO_PI
+    for j, c in enumerate(camps):
+        col = _COLORS[j % len(_COLORS)]
+        rpm = c.speeds * 60 / TWO_PI
+        for lab in ("forward", "backward", ""):
+            sel = c.whirl == lab
+            if not sel.any():
+                continue
+            x = np.broadcast_to(rpm[:, None], c.frequencies.shape)[sel]
+            y = c.frequencies[sel] / TWO_PI
+            name = (c.label + " " if c.label else "") + (f"{lab} whirl" if lab else "other (axial / unclassified)")
+            ax.plot(x, y, linestyle="none", marker=_MARK[lab], markersize=2.5, color=col,
+                    alpha=0.9 if lab else 0.4, label=name)
+        bend = c.whirl != ""
+        f = c.frequencies[bend] if bend.any() else c.frequencies
+        if np.isfinite(f).any():
+            top = max(top, float(np.nanmax(f)) / TWO_PI)
+        for k, cs in enumerate(c.critical_speeds):
+            r = cs * 60 / TWO_PI
+            ax.plot([r], [cs / TWO_PI], marker="o", markersize=7, markerfacecolor="none", color="k", zorder=5)
+            if j == 0:
+                ax.annotate(f"{r:.0f} rpm", (r, cs / TWO_PI), textcoords="offset points", xytext=(6, -12),
+                            fontsize=8)
+    ax.plot([0, smax], [0, smax / 60], "k--", linewidth=1, label="1x (synchronous)")
+    ax.set_xlim(0, smax)
+    ax.set_ylim(0, 1.08 * max(top, smax / 60))
+    ax.set_xlabel("speed (rpm)")
+    ax.set_ylabel("whirl frequency (Hz)")
+    sec = ax.secondary_yaxis("right", functions=(lambda h: h * TWO_PI, lambda w: w / TWO_PI))
+    sec.set_ylabel("whirl frequency (rad/s)")
+    frame = camps[0].frame
+    ax.set_title((title + "\n" if title else "") + f"Campbell diagram, {frame} frame"
+                 + ("; circles: critical speeds" if any(c.critical_speeds for c in camps) else ""), fontsize=10)
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=7, loc="upper left", markerscale=2)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path)
+    return path
+
+
+def plot_stability(camps, path, *, title: str = "") -> Path:
+    """Growth rates Re(s) (1/s) against speed (rpm); positive means unstable."""
+    fig, ax = _figure((9, 4.2))
+    for j, c in enumerate(camps):
+        col = _COLORS[j % len(_COLORS)]
+        rpm = c.speeds * 60 / TWO_PI
+        x = np.broadcast_to(rpm[:, None], c.growth_rates.shape)
+        ax.plot(x.ravel(), c.growth_rates.ravel(), linestyle="none", marker=".", markersize=2, color=col, alpha=0.5)
+        gmax = np.nanmax(c.growth_rates, axis=1)
+        ax.plot(rpm, gmax, color=col, linewidth=1.2, label=(c.label + ": " if c.label else "") + "largest growth rate")
+        unstable = gmax > 1e-9 * max(1.0, float(np.nanmax(np.abs(c.frequencies))))
+        if unstable.any():
+            ax.fill_between(rpm, 0, 1, where=unstable, color=col, alpha=0.08, transform=ax.get_xaxis_transform(),
+                            label=(c.label + ": " if c.label else "") + "unstable")
+    ax.axhline(0.0, color="k", linewidth=0.8)
+    ax.set_xlabel("speed (rpm)")
+    ax.set_ylabel("growth rate Re(s) (1/s)")
+    ax.set_title((title + "\n" if title else "") + "stability: growth rates of all modes (> 0 unstable)", fontsize=10)
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path)
+    return path
