@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 2 bad input (``ScenarioError``/``ModelError`` or a usage error), one line
 per problem; 3 the simulation failed (partial results kept in ``results.partial.h5``); 1 anything
-else; 130 interrupted (Ctrl-C). No traceback is printed unless ``--debug``.
+else; 130 interrupted (Ctrl-C; what the integration reached is kept in ``results.partial.h5``
+with status 'interrupted'). No traceback is printed unless ``--debug``.
 
 The scenario loader and the engine are reached through :func:`load_scenario` and
 :func:`run_simulation` below, looked up at call time (so tests can monkeypatch them).
@@ -42,6 +43,16 @@ def _key_value(text: str) -> str:
     return text
 
 
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="flexmb", description="Flexible-multibody dynamics (floating frame of reference).")
@@ -53,6 +64,14 @@ def build_parser() -> argparse.ArgumentParser:
                        metavar="KEY=VALUE",
                        help="override a scenario key by its dotted path; VALUE is parsed as "
                             "YAML (repeatable)")
+
+    def add_animation_options(p):
+        p.add_argument("--scale", type=_positive, metavar="X",
+                       help="exaggerate the elastic deflections X times in the animation "
+                            "(default: automatic, the largest about 7 %% of the body length)")
+        p.add_argument("--slow-motion", type=_positive, metavar="X",
+                       help="play the animation X times slower than real time (default: "
+                            "automatic, from the fastest spin or vibration)")
 
     def add_debug(p):
         p.add_argument("--debug", action="store_true",
@@ -68,6 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--no-plots", action="store_true", help="do not write plots/*.png")
     run.add_argument("--no-animation", action="store_true", help="do not write animation.html")
     run.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    add_animation_options(run)
     add_debug(run)
 
     check = verbs.add_parser("check", help="validate a scenario only")
@@ -75,8 +95,13 @@ def build_parser() -> argparse.ArgumentParser:
     add_set(check)
     add_debug(check)
 
-    view = verbs.add_parser("view", help="serve a run's animation (not in this release)")
-    view.add_argument("dir", metavar="DIR", help="run directory")
+    view = verbs.add_parser("view", help="play a run in a meshcat server on this machine",
+                            description="Start a meshcat server on localhost, print its URL and "
+                                        "play the run's results there until Ctrl-C.")
+    view.add_argument("dir", metavar="DIR", type=Path,
+                      help="run directory (with results.h5, or results.partial.h5)")
+    add_animation_options(view)
+    add_debug(view)
 
     modes = verbs.add_parser("modes", help="whirl frequencies / Campbell diagram "
                                            "(not in this release)")
@@ -140,9 +165,22 @@ def _report_input_error(exc: Exception) -> None:
 
 
 def _view(args) -> int:
-    _err("flexmb view: not available in this release (planned: serving the 3-D animation of "
-         "the deformed bodies; open the run's plots/ and results.h5 meanwhile)")
-    return EXIT_INTERNAL
+    from .output import PARTIAL_RESULTS, RESULTS
+    from .results import Results
+    from .viz.live import serve
+    from .viz.scene import build_scene
+
+    run_dir = Path(args.dir)
+    path = run_dir / RESULTS
+    if not path.is_file():
+        path = run_dir / PARTIAL_RESULTS
+    if not path.is_file():
+        _err(f"flexmb view: {run_dir}: no {RESULTS} (or {PARTIAL_RESULTS}) there; "
+             f"run 'flexmb run SCENARIO --out {run_dir}' first")
+        return EXIT_INPUT
+    results = Results.load(path)
+    scene = build_scene(results, scale=args.scale, slow_motion=args.slow_motion)
+    return serve(scene)
 
 
 def _modes(args) -> int:
@@ -174,11 +212,15 @@ def _run(args) -> int:
         results = run_simulation(sc, bar)
         bar.clear()
         _annotate(results, sc)
+        if results.status == "interrupted":
+            return _interrupted(results, out_dir)
         outputs = getattr(sc, "outputs", None)
+        report: dict = {}
         files = write_run(
             results, out_dir,
             plots=bool(getattr(outputs, "plots", True)) and not args.no_plots,
-            animation=bool(getattr(outputs, "animation", True)) and not args.no_animation)
+            animation=bool(getattr(outputs, "animation", True)) and not args.no_animation,
+            scale=args.scale, slow_motion=args.slow_motion, report=report, scenario=sc)
     except SimulationFailed as exc:
         bar.clear()
         _err(f"flexmb: simulation failed at t = {_seconds(exc.t_fail)} s: {_one_line(str(exc))}")
@@ -203,8 +245,24 @@ def _run(args) -> int:
     finally:
         bar.clear()
     if not args.quiet:
-        print(format_summary(results, files))
+        print(format_summary(results, files, animation=report.get("animation")))
     return EXIT_OK
+
+
+def _interrupted(results, out_dir) -> int:
+    """Ctrl-C during the integration: keep what was computed as results.partial.h5 (status
+    'interrupted'); an earlier run's results.h5 and summary.json stay as they were."""
+    from .output import write_partial
+
+    results.message = results.message or "interrupted by the user"
+    if len(results.time) == 0:
+        _err(f"flexmb: interrupted before the first output time; {out_dir} left unchanged")
+        return EXIT_INTERRUPTED
+    files = write_partial(results, out_dir)
+    _err(f"flexmb: interrupted at t = {results.time_reached:.6g} s of {results.t_end:.6g} s; "
+         f"what was computed is in {files['results']} and {files['summary']} (status "
+         f"'interrupted'); earlier results in {out_dir} were left unchanged")
+    return EXIT_INTERRUPTED
 
 
 def _annotate(results, scenario) -> None:
@@ -232,8 +290,9 @@ def _isatty(stream) -> bool:
 
 
 # ---------------------------------------------------------------------------- output text
-def format_summary(results, files: dict[str, Path]) -> str:
-    """The text ``flexmb run`` prints: run facts, max |q_f| table (mm), files written."""
+def format_summary(results, files: dict[str, Path], *, animation=None) -> str:
+    """The text ``flexmb run`` prints: run facts, max |q_f| table (mm), files written and, given
+    the animation's ``AnimationInfo``, what the animation shows."""
     lines = [f"{results.name}: simulated {results.time_reached:.6g} s of {results.t_end:.6g} s "
              f"in {results.steps} steps ({results.rhs_evaluations} right-hand-side evaluations), "
              f"wall time {results.wall_time_s:.3g} s"]
@@ -249,6 +308,11 @@ def format_summary(results, files: dict[str, Path]) -> str:
             lines.append(f"  {body:<{wb}}  {coord:<{wc}}  {text:>12}")
     lines.append("files written:")
     lines.extend(f"  {path}" for path in files.values())
+    if animation is not None:
+        lines.append(f"animation: {animation.frames} frames, deflections x{animation.scale:g}, "
+                     f"slow motion {animation.slow_motion:g}x, {animation.size_bytes / 1e6:.2g} MB; "
+                     f"open {files.get('animation', 'animation.html')} in a browser, or "
+                     f"'flexmb view {Path(files['results']).parent}'")
     return "\n".join(lines)
 
 

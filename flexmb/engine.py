@@ -53,8 +53,9 @@ def collect(system: System, t: np.ndarray, Y: np.ndarray) -> tuple[dict, dict]:
 def simulate(scenario: Scenario, *, progress=None) -> Results:
     """Integrate ``scenario`` from 0 to ``solver.t_end``.
 
-    Returns ``Results`` (status 'complete' or 'interrupted'); raises ``SimulationFailed`` with the
-    partial ``Results`` when the state becomes non-finite.
+    Returns ``Results`` (status 'complete', or 'interrupted' after Ctrl-C during the integration,
+    holding the outputs up to there); raises ``SimulationFailed`` with the partial ``Results``
+    when the state becomes non-finite.
     """
     wall0 = time.perf_counter()
     system = System(scenario)
@@ -72,4 +73,6 @@ def simulate(scenario: Scenario, *, progress=None) -> Results:
                "description": scenario.description})
     if res.status == "failed":
         raise SimulationFailed(res.message, t_fail=res.t_fail, partial=out)
+    if res.status == "interrupted":     # Ctrl-C: the history up to the last output time is kept
+        out.message = f"{res.message or 'interrupted'} at t = {out.time_reached:.6g} s"
     return out

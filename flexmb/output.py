@@ -28,7 +28,9 @@ PARTIAL_RESULTS = "results.partial.h5"
 PARTIAL_SUMMARY = "summary.partial.json"
 
 
-def write_run(results, out_dir, *, plots: bool, animation: bool) -> dict[str, Path]:
+def write_run(results, out_dir, *, plots: bool, animation: bool, scale: float | None = None,
+              slow_motion: float | None = None, report: dict | None = None,
+              scenario=None) -> dict[str, Path]:
     """Write a completed run into ``out_dir`` (created if missing), all or nothing.
 
     Parameters
@@ -41,6 +43,14 @@ def write_run(results, out_dir, *, plots: bool, animation: bool) -> dict[str, Pa
         earlier run in ``out_dir`` are removed when this run does not write them, as are an
         earlier failed run's ``results.partial.h5``/``summary.partial.json``: after success the
         directory describes this run only. Other files in ``out_dir`` are left alone.
+    scale, slow_motion : float, optional
+        The animation's exaggeration of deflections and its slow-motion factor (default:
+        chosen automatically, see ``flexmb.viz.scene``).
+    report : dict, optional
+        Filled with ``{'animation': AnimationInfo}`` (size, frames, factors) when given.
+    scenario : flexmb.scenario.Scenario, optional
+        The run's scenario (the animation draws its bodies and joints); default: the resolved
+        scenario text stored in ``results``.
 
     Returns
     -------
@@ -60,9 +70,11 @@ def write_run(results, out_dir, *, plots: bool, animation: bool) -> dict[str, Pa
             from .viz.plots import plot_results
             plot_names = [p.name for p in plot_results(results, tmp)]
         if animation:
-            from .viz.animation import write_animation_placeholder
-            write_animation_placeholder(results, tmp / ANIMATION,
-                                        plot_files=[f"{PLOTS}/{n}" for n in plot_names])
+            from .viz.animation import write_animation
+            info = write_animation(results, tmp / ANIMATION, scale=scale, slow_motion=slow_motion,
+                                   scenario=scenario)
+            if report is not None:
+                report["animation"] = info
         written = _move_into_place(tmp, out_dir, plot_names, animation=animation)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

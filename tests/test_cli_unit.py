@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import os
 import subprocess
 import sys
@@ -121,8 +122,8 @@ def test_run_writes_every_file(fakes, tmp_path, capsys):
     assert summary["steps"] == 321 and summary["wall_time_s"] == 0.25
     assert summary["max_abs"]["shaft"]["y.1"] == pytest.approx(AMP, rel=1e-12)
     page = (out / "animation.html").read_text()
-    assert "shaft_fake" in page and "later release" in page and "plots/shaft_bending.png" in page
-    assert "http" not in page and "<script" not in page  # self-contained, nothing fetched
+    assert "<title>shaft_fake - flexmb animation</title>" in page and "MeshCat.Viewer" in page
+    assert re.search(r"<(script|link|img|iframe)[^>]*(src|href)=", page) is None   # nothing fetched
     # the printed summary: facts, the mm table, every file written
     assert "shaft_fake: simulated 0.05 s of 0.05 s in 321 steps" in captured.out
     row = next(line for line in captured.out.splitlines() if " y.1 " in line)
@@ -277,9 +278,8 @@ def test_check(fakes, capsys):
     (["modes", "s.yaml", "--speeds", "0:25000:51 rpm", "--json"],
      "flexmb modes: not available in this release (planned: linearisation and Campbell "
      "diagrams)\n"),
-    (["view", "runs/x"], "flexmb view: not available in this release"),
 ])
-def test_view_and_modes_are_not_in_this_release(argv, message, capsys):
+def test_modes_is_not_in_this_release(argv, message, capsys):
     assert cli.main(argv) == 1
     captured = capsys.readouterr()
     assert captured.err.startswith(message) and captured.err.count("\n") == 1

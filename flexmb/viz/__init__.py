@@ -1,7 +1,9 @@
-"""Figures and pages made from ``flexmb.Results`` (leaf layer; matplotlib imported lazily)."""
+"""Figures and pages made from ``flexmb.Results`` (leaf layer; matplotlib and meshcat imported
+lazily): ``plot_results`` (PNG time histories), ``write_animation`` (``animation.html``, a
+self-contained meshcat page), ``flexmb.viz.live`` (``flexmb view``: a local meshcat server)."""
 from __future__ import annotations
 
-from .animation import write_animation_placeholder
+from .animation import write_animation
 from .plots import plot_results
 
-__all__ = ["plot_results", "write_animation_placeholder"]
+__all__ = ["plot_results", "write_animation"]

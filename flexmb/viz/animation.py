@@ -1,67 +1,218 @@
-"""``animation.html``: in this release an honest placeholder page, not an animation.
+"""``animation.html``: a self-contained meshcat page that plays a run's motion.
 
-The 3-D animation of the deformed bodies (a self-contained meshcat page) is planned for a later
-release. Until then the page names the run, says so, and points at the plots and ``results.h5``.
-It is self-contained: no script, no style sheet, no font or image fetched from the network; the
-only links are relative ones to files next to it.
+The page embeds meshcat's viewer JavaScript from the *installed* meshcat package
+(``meshcat/viewer/dist/main.min.js``) and the scene of ``flexmb.viz.scene.build_scene`` as
+msgpack-encoded meshcat commands (base64), decoded and handed to the viewer in order by a few
+lines of script. Nothing is fetched: the page works offline from the file alone (``file://``).
+(``meshcat.Visualizer.static_html`` is not used: it needs a running server, emits the animation
+before the objects it animates and keeps every property update ever sent.)
+
+What the page adds to meshcat's viewer:
+
+- an information panel (top left): scenario name and description, the simulated time of the
+  frame on screen, the slow-motion factor and what it was chosen from, the exaggeration of the
+  deflections (and whether translations are exaggerated), the morph targets used and, when the
+  shapes were reduced, the reconstruction error; the run's status if it did not complete;
+- ``#t=0.25`` in the URL seeks to simulated time 0.25 s and pauses (repeatable screenshots;
+  changing the hash seeks again); the space bar plays and pauses;
+- meshcat's own player (Open Controls, top right: Animations -> play, pause, reset, time,
+  timeScale) works as usual; its ``time`` is playback time (simulated time x slow motion).
 """
 from __future__ import annotations
 
+import base64
 import html
+import json
+import time as _time
+from dataclasses import dataclass
 from pathlib import Path
 
 
-def write_animation_placeholder(results, path, *, plot_files=None) -> Path:
-    """Write the placeholder ``animation.html`` for ``results`` at ``path``.
+from .scene import MAX_MORPH_TARGETS, Scene, build_scene
 
-    Parameters
-    ----------
-    results : flexmb.Results
-    path : path-like
-        The HTML file to write (its directory is created if missing).
-    plot_files : iterable of str, optional
-        Plot file names relative to the page's directory (e.g. ``'plots/shaft_bending.png'``)
-        to link to; by default the ``plots/*.png`` found next to ``path``.
 
-    Returns
-    -------
-    Path
-        ``path``.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if plot_files is None:
-        plot_files = sorted(f"plots/{p.name}" for p in (path.parent / "plots").glob("*.png"))
-    plot_files = list(plot_files)
-    name = html.escape(results.name or "flexmb run")
-    desc = html.escape(results.description)
-    if plot_files:
-        items = "\n".join(f'      <li><a href="{html.escape(f)}">{html.escape(f)}</a></li>'
-                          for f in plot_files)
-        plots_html = f"    <p>Time histories of the elastic coordinates and joint rates:</p>\n" \
-                     f"    <ul>\n{items}\n    </ul>\n"
+@dataclass(frozen=True)
+class AnimationInfo:
+    """What ``write_animation`` wrote and chose."""
+    path: Path
+    size_bytes: int
+    seconds: float                 # wall time to build and write the page
+    frames: int
+    slow_motion: float
+    scale: float
+    morph_targets: dict            # {body: number of morph targets}
+    reduced: dict                  # {body: (rms error, max error)} for reduced bodies
+
+
+def viewer_javascript() -> str:
+    """The meshcat viewer bundle shipped with the installed meshcat package."""
+    import importlib.util
+    spec = importlib.util.find_spec("meshcat")      # located, not imported (that pulls in zmq)
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError("meshcat is not installed (pip install meshcat)")
+    path = Path(list(spec.submodule_search_locations)[0]) / "viewer" / "dist" / "main.min.js"
+    return path.read_text(encoding="utf-8")
+
+
+def encode_command(cmd: dict) -> str:
+    """One meshcat command as base64 msgpack (the viewer's wire format)."""
+    import umsgpack
+    return base64.b64encode(umsgpack.packb(cmd)).decode("ascii")
+
+
+def _fmt(x: float, digits: int = 3) -> str:
+    return f"{x:.{digits}g}"
+
+
+def describe(scene: Scene) -> dict:
+    """The facts the page shows, as plain strings and numbers (also used by ``flexmb view``)."""
+    lines = []
+    f, what = scene.fastest
+    if scene.slow_motion > 1:
+        lines.append(f"slow motion {_fmt(scene.slow_motion)}x: 1 s on screen = "
+                     f"{_fmt(1e3 / scene.slow_motion)} ms simulated"
+                     + (f" (fastest motion: {what}, {_fmt(f)} Hz)" if f > 0 else ""))
     else:
-        plots_html = "    <p>No plots were written for this run " \
-                     "(run without <code>--no-plots</code> to get them).</p>\n"
-    page = f"""<!DOCTYPE html>
+        lines.append("real time" + (f" (fastest motion: {what}, {_fmt(f)} Hz)" if f > 0 else ""))
+    defl = [b for b in scene.bodies if b.max_deflection > 0]
+    if defl:
+        worst = max(defl, key=lambda b: b.max_deflection / max(b.length, 1e-300))
+        lines.append(f"deflections x{_fmt(scene.scale)} (largest {_fmt(worst.max_deflection * 1e3)}"
+                     f" mm on '{worst.name}' drawn as {_fmt(worst.max_deflection * scene.scale * 1e3)}"
+                     f" mm)")
+    else:
+        lines.append("no elastic deflection")
+    lines.append("translations of the frames x" + _fmt(scene.translation_scale)
+                 if scene.translation_scale != 1 else "translations and rotations at true scale")
+    for b in scene.bodies:
+        if not len(b.targets):
+            continue
+        if b.reduced:
+            lines.append(f"'{b.name}': {len(b.coordinates)} moving coordinates reduced to "
+                         f"{len(b.targets)} dominant shapes (POD), error "
+                         f"{b.rms_error * 100:.2g} % RMS, {b.max_error * 100:.2g} % max")
+        else:
+            lines.append(f"'{b.name}': {len(b.targets)} morph targets = its shapes "
+                         f"{', '.join(b.coordinates)} (exact)")
+    lines.append(f"{scene.n_frames} keyframes (every {scene.stride} output samples), "
+                 f"playback {_fmt(scene.duration)} s")
+    if scene.status != "complete":
+        lines.append(f"run status: {scene.status} (partial results)")
+    return {"name": scene.name, "description": scene.description, "lines": lines,
+            "slow": scene.slow_motion, "t0": float(scene.times[0]),
+            "t_last": float(scene.times[-1]), "t_end": scene.t_end}
+
+
+_STYLE = """
+body { margin: 0; }
+#meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }
+#flexmb-info { position: absolute; left: 8px; top: 8px; max-width: 46em; padding: 6px 9px;
+  background: rgba(255, 255, 255, 0.82); border-radius: 4px; color: #111;
+  font: 12px/1.4 sans-serif; pointer-events: none; }
+#flexmb-info h1 { font-size: 15px; margin: 0 0 2px 0; }
+#flexmb-info .t { font: bold 14px monospace; margin: 3px 0; }
+#flexmb-info ul { margin: 2px 0 0 0; padding-left: 1.2em; }
+#flexmb-info .hint { color: #444; margin-top: 3px; }
+"""
+
+_SCRIPT = """
+(function () {
+  var info = FLEXMB_INFO;
+  var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+  window.viewer = viewer;
+  for (var i = 0; i < FLEXMB_COMMANDS.length; i++) {
+    var s = atob(FLEXMB_COMMANDS[i]);
+    var bytes = new Uint8Array(s.length);
+    for (var k = 0; k < s.length; k++) bytes[k] = s.charCodeAt(k);
+    viewer.handle_command_bytearray(bytes);
+  }
+  var anim = viewer.animator;
+  var clock = document.getElementById("flexmb-time");
+  function simTime() {
+    var a = anim.actions.length ? anim.actions[0].time : 0;
+    return info.t0 + a / info.slow;
+  }
+  function seekFromHash() {
+    var m = /(?:^#|&)t=([-+0-9.eE]+)/.exec(window.location.hash);
+    if (!m) return false;
+    var t = Math.min(Math.max(parseFloat(m[1]), info.t0), info.t_last);
+    anim.pause();
+    anim.seek((t - info.t0) * info.slow);
+    anim.display_progress((t - info.t0) * info.slow);
+    viewer.set_dirty();
+    return true;
+  }
+  function tick() {
+    clock.textContent = "t = " + simTime().toFixed(5) + " s of " + info.t_last.toPrecision(4)
+      + " s simulated" + (anim.playing ? "" : " (paused)");
+    window.requestAnimationFrame(tick);
+  }
+  seekFromHash();
+  window.addEventListener("hashchange", seekFromHash);
+  window.addEventListener("keydown", function (e) {
+    if (e.code === "Space") { if (anim.playing) anim.pause(); else anim.play(); e.preventDefault(); }
+  });
+  window.flexmbSimTime = simTime;
+  tick();
+})();
+"""
+
+
+def scene_page(scene: Scene) -> str:
+    """The HTML text of ``animation.html`` for ``scene``."""
+    facts = describe(scene)
+    items = "".join(f"<li>{html.escape(line)}</li>" for line in facts["lines"])
+    desc = html.escape(facts["description"])
+    js = viewer_javascript().replace("</script", "<\\/script")
+    commands = [encode_command(c) for c in scene.commands] + [encode_command(scene.animation)]
+    data = (f"var FLEXMB_INFO = {json.dumps(facts)};\n"
+            f"var FLEXMB_COMMANDS = [\n" + ",\n".join(f'"{c}"' for c in commands) + "];\n")
+    name = html.escape(scene.name or "flexmb run")
+    return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
-  <meta charset="utf-8">
-  <title>{name} - flexmb</title>
+<meta charset="utf-8">
+<title>{name} - flexmb animation</title>
+<style>{_STYLE}</style>
 </head>
-<body style="font-family: sans-serif; max-width: 48em; margin: 2em auto; line-height: 1.5;">
-  <h1>{name}</h1>
-  {f'<p><em>{desc}</em></p>' if desc else ''}
-  <p><strong>No animation yet.</strong> The 3-D animation of the deformed bodies is planned for a
-  later release of flexmb; this page is a placeholder and shows nothing moving.</p>
-  <p>Run status: {html.escape(results.status)}; simulated time reached:
-  {results.time_reached:.6g} s of {results.t_end:.6g} s requested.</p>
-{plots_html}  <p>The full results (time, elastic coordinates <code>q_f</code>, reference frames,
-  joint coordinates) are in <a href="results.h5"><code>results.h5</code></a> (HDF5), readable with
-  <code>flexmb.Results.load("results.h5")</code> or h5py; <code>summary.json</code> holds the
-  largest elastic amplitudes.</p>
+<body>
+<div id="meshcat-pane"></div>
+<div id="flexmb-info">
+<h1>{name}</h1>
+{f'<div>{desc}</div>' if desc else ''}
+<div class="t" id="flexmb-time">t = {facts['t0']:.5f} s</div>
+<ul>{items}</ul>
+<div class="hint">space: play/pause; URL #t=0.25 seeks to t = 0.25 s; drag to orbit, scroll to
+zoom; player: Open Controls (top right) &rarr; Animations</div>
+</div>
+<script>
+{js}
+</script>
+<script>
+{data}{_SCRIPT}</script>
 </body>
 </html>
 """
+
+
+def write_animation(results, path, *, scale: float | None = None,
+                    slow_motion: float | None = None, scenario=None) -> AnimationInfo:
+    """Write ``animation.html`` for ``results`` at ``path`` (directory created if missing).
+
+    ``scale`` (elastic exaggeration) and ``slow_motion`` (playback seconds per simulated second)
+    default to automatic choices (``flexmb.viz.scene``). Returns what was written and chosen.
+    """
+    t0 = _time.perf_counter()
+    scene = build_scene(results, scale=scale, slow_motion=slow_motion, scenario=scenario)
+    page = scene_page(scene)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(page, encoding="utf-8")
-    return path
+    return AnimationInfo(
+        path=path, size_bytes=path.stat().st_size, seconds=_time.perf_counter() - t0,
+        frames=scene.n_frames, slow_motion=scene.slow_motion, scale=scene.scale,
+        morph_targets={b.name: int(len(b.targets)) for b in scene.bodies},
+        reduced={b.name: (b.rms_error, b.max_error) for b in scene.bodies if b.reduced})
+
+
+__all__ = ["AnimationInfo", "MAX_MORPH_TARGETS", "scene_page", "write_animation"]
