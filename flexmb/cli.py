@@ -103,14 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_animation_options(view)
     add_debug(view)
 
-    modes = verbs.add_parser("modes", help="whirl frequencies / Campbell diagram "
-                                           "(not in this release)")
-    modes.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
-    modes.add_argument("--speeds", metavar="SPEC")
-    modes.add_argument("--frame", choices=["body", "inertial"], default="body")
-    modes.add_argument("--json", action="store_true")
-    modes.add_argument("--out", metavar="DIR")
-    add_set(modes)
+    from .cli_modes import add_parser as add_modes_parser
+    add_modes_parser(verbs, _key_value)
     return parser
 
 
@@ -184,9 +178,8 @@ def _view(args) -> int:
 
 
 def _modes(args) -> int:
-    _err("flexmb modes: not available in this release (planned: linearisation and Campbell "
-         "diagrams)")
-    return EXIT_INTERNAL
+    from .cli_modes import run
+    return run(args, load_scenario)
 
 
 def _elastic_count(scenario) -> int:

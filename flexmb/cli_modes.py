@@ -10,7 +10,8 @@ import numpy as np
 TWO_PI = 2.0 * np.pi
 
 
-def add_parser(verbs) -> None:
+def add_parser(verbs, key_value=str) -> None:
+    """Add the verb; ``key_value`` validates KEY=VALUE options (the CLI's own checker)."""
     p = verbs.add_parser(
         "modes", help="whirl frequencies, growth rates and Campbell diagrams about steady spin",
         description="Linearise the scenario about steady spin at each speed (drivers frozen at that speed, "
@@ -27,7 +28,7 @@ def add_parser(verbs) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write campbell.png, stability.png and modes.json into DIR")
-    p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append", default=[],
+    p.add_argument("--set", dest="overrides", metavar="KEY=VALUE", action="append", default=[], type=key_value,
                    help="override a scenario key by its dotted path (repeatable)")
     p.add_argument("--compare", metavar="KEY=VALUE[;KEY=VALUE]", action="append", default=[],
                    help="add a variant of the scenario (overrides separated by ';') to the plots, "
@@ -37,7 +38,7 @@ def add_parser(verbs) -> None:
 
 def run(args, load_scenario) -> int:
     """Run the verb; errors propagate to the CLI's exit-code mapping."""
-    from .errors import ScenarioError
+    from .errors import ModelError, ScenarioError
     from .modes import modes
     from .units import speeds_to_si
     sc = load_scenario(args.scenario, list(args.overrides))
@@ -47,12 +48,15 @@ def run(args, load_scenario) -> int:
         except ValueError as e:
             raise ScenarioError(f"--speeds: {e}") from None
     frame = args.frame or (sc.modes.frame if sc.modes else "body")
-    camp = modes(sc, args.speeds, frame, joint=args.joint, label="this scenario" if args.compare else "")
-    camps = [camp]
-    for spec in args.compare:
-        ov = list(args.overrides) + [s.strip() for s in spec.split(";") if s.strip()]
-        variant = load_scenario(args.scenario, ov)
-        camps.append(modes(variant, camp.speeds, frame, joint=args.joint, label=spec))
+    try:
+        camp = modes(sc, args.speeds, frame, joint=args.joint, label="this scenario" if args.compare else "")
+        camps = [camp]
+        for spec in args.compare:
+            ov = list(args.overrides) + [s.strip() for s in spec.split(";") if s.strip()]
+            variant = load_scenario(args.scenario, ov)
+            camps.append(modes(variant, camp.speeds, frame, joint=args.joint, label=spec))
+    except ModelError as e:
+        raise ModelError(f"{args.scenario}: {e}") from None
     data = camp.to_json()
     if args.compare:
         data["compare"] = [dict(c.to_json(), label=c.label) for c in camps[1:]]

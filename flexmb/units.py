@@ -271,6 +271,8 @@ def speeds_to_si(value) -> np.ndarray:
 
     def one(num: str) -> float:
         num = num.strip()
+        if not num:
+            raise fail()
         return to_si(f"{num} {unit}" if unit and _NUMBER.match(num) and not _NUMBER.match(num).group(2)
                      else num, Kind.ANGULAR_SPEED)
 

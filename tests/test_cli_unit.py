@@ -274,24 +274,12 @@ def test_check(fakes, capsys):
     assert fakes.load_calls == [("s.yaml", ["a.b=1"])]
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["modes", "s.yaml", "--speeds", "0:25000:51 rpm", "--json"],
-     "flexmb modes: not available in this release (planned: linearisation and Campbell "
-     "diagrams)\n"),
-])
-def test_modes_is_not_in_this_release(argv, message, capsys):
-    assert cli.main(argv) == 1
-    captured = capsys.readouterr()
-    assert captured.err.startswith(message) and captured.err.count("\n") == 1
-    assert captured.out == ""
-
-
 def test_python_dash_m():
     env = {**os.environ, "PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    proc = subprocess.run([sys.executable, "-m", "flexmb", "modes", "s.yaml"], cwd=REPO, env=env,
+    proc = subprocess.run([sys.executable, "-m", "flexmb", "check", "no-such-file.yaml"], cwd=REPO, env=env,
                           capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 1
-    assert proc.stderr.startswith("flexmb modes: not available in this release")
+    assert proc.returncode == 2
+    assert "no-such-file.yaml" in proc.stderr
     proc = subprocess.run([sys.executable, "-m", "flexmb", "--version"], cwd=REPO, env=env,
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and proc.stdout.strip() == f"flexmb {flexmb.__version__}"

@@ -86,3 +86,29 @@ def plot_stability(camps, path, *, title: str = "") -> Path:
     path = Path(path)
     fig.savefig(path)
     return path
+
+
+def plot_relative_difference(camps, reference, path, *, title: str = "", n_branches: int = 4) -> Path:
+    """Relative difference (%) of the whirl frequencies of each ``Campbell`` from a reference one
+    (same speeds; branches matched by their order in frequency), for the lowest ``n_branches``."""
+    fig, ax = _figure((9, 4.2))
+    rpm = reference.speeds * 60 / TWO_PI
+    styles = ("-", "--", "-.", ":")
+    for j, c in enumerate(camps):
+        col = _COLORS[j % len(_COLORS)]
+        for b in range(min(n_branches, c.frequencies.shape[1], reference.frequencies.shape[1])):
+            rel = 100.0 * (c.frequencies[:, b] / reference.frequencies[:, b] - 1.0)
+            wh = next((w for w in reference.whirl[:, b] if w), "")
+            ax.plot(rpm, rel, styles[b % len(styles)], color=col, linewidth=1.2,
+                    label=f"{c.label}: branch {b + 1}" + (f" ({wh} at top speed)" if wh else ""))
+    ax.axhline(0.0, color="k", linewidth=0.8)
+    ax.set_xlabel("speed (rpm)")
+    ax.set_ylabel(f"difference from '{reference.label}' (%)")
+    ax.set_title((title + "\n" if title else "") + f"whirl frequencies relative to {reference.label}, "
+                 f"{reference.frame} frame", fontsize=10)
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path)
+    return path
