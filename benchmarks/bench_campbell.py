@@ -21,7 +21,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 from builders import seed_scenario, shaft_body  # noqa: E402
 
-from flexmb.modes import Linearizer, modes  # noqa: E402
+from flexmb.linear import Linearizer, modes  # noqa: E402
 
 
 def main(argv=None):

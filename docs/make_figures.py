@@ -7,7 +7,7 @@
 from pathlib import Path
 
 import flexmb
-from flexmb.modes import modes
+from flexmb.linear import modes
 from flexmb.viz.campbell import plot_campbell, plot_relative_difference, plot_stability
 
 HERE = Path(__file__).resolve().parent

@@ -25,3 +25,10 @@ def simulate(scenario, *, progress=None):
     """Integrate a scenario in time; returns ``Results`` (raises ``SimulationFailed``)."""
     from .engine import simulate as _simulate
     return _simulate(scenario, progress=progress)
+
+
+def modes(scenario, speeds=None, frame=None, *, joint=None):
+    """Whirl frequencies and growth rates about steady spin; returns ``flexmb.modes.Campbell``
+    (``.speeds``, ``.frequencies``, ``.growth_rates``, ``.whirl``, ``.critical_speeds``)."""
+    from .linear import modes as _modes
+    return _modes(scenario, speeds, frame, joint=joint)

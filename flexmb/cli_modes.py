@@ -39,7 +39,7 @@ def add_parser(verbs, key_value=str) -> None:
 def run(args, load_scenario) -> int:
     """Run the verb; errors propagate to the CLI's exit-code mapping."""
     from .errors import ModelError, ScenarioError
-    from .modes import modes
+    from .linear import modes
     from .units import speeds_to_si
     sc = load_scenario(args.scenario, list(args.overrides))
     if args.speeds is not None:

@@ -9,7 +9,7 @@ from scipy.optimize import brentq
 from builders import SEED_A, SEED_E, SEED_I, SEED_L, SEED_RHO, seed_scenario, shaft_body
 from flexmb.engine import simulate
 from flexmb.errors import ModelError
-from flexmb.modes import Linearizer, modes
+from flexmb.linear import Linearizer, modes
 from flexmb.scenario.spec import BodyInitial, Damping, Formulation, PointMass, SolverSpec
 
 RPM = 2 * np.pi / 60

@@ -188,14 +188,17 @@ class Linearizer:
         return s, sigma
 
 
-def modes(scenario: Scenario, speeds=None, frame: str = "body", *, joint: str | None = None,
+def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: str | None = None,
           label: str = "") -> Campbell:
     """Campbell data of a scenario: frequencies (rad/s) and growth rates (1/s) at each speed.
 
     speeds: rad/s array, or a spec string ('0:25000:51 rpm', '0, 2250 rpm'); default: the
-    scenario's ``modes.speeds``. frame: 'body' or 'inertial'.
+    scenario's ``modes.speeds``. frame: 'body' or 'inertial' (default: the scenario's ``modes.frame``,
+    else 'body').
     """
     from .units import speeds_to_si
+    if frame is None:
+        frame = scenario.modes.frame if scenario.modes else "body"
     if frame not in FRAMES:
         raise ModelError(f"frame: expected one of {', '.join(FRAMES)}, got {frame!r}")
     if speeds is None:
