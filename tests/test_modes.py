@@ -198,3 +198,26 @@ def test_modes_refuses_free_joints_and_asymmetric_inertial_frame():
         modes(free_scenario(shaft_body(name="beam", boundary="free-free")), [0.0])
     with pytest.raises(ModelError, match="axisymmetric"):
         modes(scen(2, directions=("y",)), [0.0, 100.0], "inertial")
+
+
+def test_off_axis_section_forcing():
+    """A circular section whose centroid is at (e, 0) off the x axis: ∫ρ y S_2ᵀ dV = ρA e ∫φ_k dx, so the
+    right side of eq. (31) is ω² ρA e ∫φ_k on y.k and −α ρA e ∫φ_k on z.k (eqs. 24, 30)."""
+    from flexmb.scenario.spec import Section
+    from flexmb.system import System
+    e = 0.003
+    body = shaft_body(axial=0, bending=3)
+    body = replace(body, geometry=replace(body.geometry, section=Section("circle", 0.02, 0.0, (e, 0.0))))
+    V, tau = 6000 * RPM, 12.0
+    system = System(seed_scenario(spin=("ramp_exp", {"final_speed": V, "tau": tau}), body=body))
+    names = system.flex_slots[0].names
+    m_ff = system.flex_slots[0].body.m_ff
+    t = 0.05
+    w, al = V * (1 - np.exp(-tau * t)), V * tau * np.exp(-tau * t)
+    f0 = m_ff @ system.rhs(t, np.zeros(2 * system.n_f))[system.n_f:]
+    ref = np.zeros(len(names))
+    for i, nm in enumerate(names):
+        d, k = nm.split(".")
+        int_phi = SEED_L * (1 - np.cos(int(k) * np.pi)) / (int(k) * np.pi)
+        ref[i] = (w**2 if d == "y" else -al) * SEED_RHO * SEED_A * e * int_phi
+    np.testing.assert_allclose(f0, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
