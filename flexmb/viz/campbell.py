@@ -16,6 +16,21 @@ def _figure(size):
     return fig, fig.add_subplot(1, 1, 1)
 
 
+def _finish(fig, ax, path, *, ylabel: str, title: str, legend_loc: str, zero_line: bool = True) -> Path:
+    """Common axis labels, grid, legend and saving of the speed-axis plots."""
+    if zero_line:
+        ax.axhline(0.0, color="k", linewidth=0.8)
+    ax.set_xlabel("speed (rpm)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=7, loc=legend_loc, markerscale=2)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path)
+    return path
+
+
 def plot_campbell(camps, path, *, title: str = "") -> Path:
     """Whirl frequency (Hz, rad/s on the right) against speed (rpm) for one or more ``Campbell``s,
     with the 1x line and the critical speeds (1x line crossing a forward-whirl branch) marked."""
@@ -47,19 +62,11 @@ def plot_campbell(camps, path, *, title: str = "") -> Path:
     ax.plot([0, smax], [0, smax / 60], "k--", linewidth=1, label="1x (synchronous)")
     ax.set_xlim(0, smax)
     ax.set_ylim(0, 1.08 * max(top, smax / 60))
-    ax.set_xlabel("speed (rpm)")
-    ax.set_ylabel("whirl frequency (Hz)")
     sec = ax.secondary_yaxis("right", functions=(lambda h: h * TWO_PI, lambda w: w / TWO_PI))
     sec.set_ylabel("whirl frequency (rad/s)")
-    frame = camps[0].frame
-    ax.set_title((title + "\n" if title else "") + f"Campbell diagram, {frame} frame"
-                 + ("; circles: critical speeds" if any(c.critical_speeds for c in camps) else ""), fontsize=10)
-    ax.grid(True, alpha=0.4)
-    ax.legend(fontsize=7, loc="upper left", markerscale=2)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _finish(fig, ax, path, ylabel="whirl frequency (Hz)", legend_loc="upper left", zero_line=False,
+                   title=(title + "\n" if title else "") + f"Campbell diagram, {camps[0].frame} frame"
+                   + ("; circles: critical speeds" if any(c.critical_speeds for c in camps) else ""))
 
 
 def plot_stability(camps, path, *, title: str = "") -> Path:
@@ -76,16 +83,8 @@ def plot_stability(camps, path, *, title: str = "") -> Path:
         if unstable.any():
             ax.fill_between(rpm, 0, 1, where=unstable, color=col, alpha=0.08, transform=ax.get_xaxis_transform(),
                             label=(c.label + ": " if c.label else "") + "unstable")
-    ax.axhline(0.0, color="k", linewidth=0.8)
-    ax.set_xlabel("speed (rpm)")
-    ax.set_ylabel("growth rate Re(s) (1/s)")
-    ax.set_title((title + "\n" if title else "") + "stability: growth rates of all modes (> 0 unstable)", fontsize=10)
-    ax.grid(True, alpha=0.4)
-    ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _finish(fig, ax, path, ylabel="growth rate Re(s) (1/s)", legend_loc="upper left",
+                   title=(title + "\n" if title else "") + "stability: growth rates of all modes (> 0 unstable)")
 
 
 def plot_relative_difference(camps, reference, path, *, title: str = "", n_branches: int = 4) -> Path:
@@ -101,14 +100,6 @@ def plot_relative_difference(camps, reference, path, *, title: str = "", n_branc
             wh = next((w for w in reference.whirl[:, b] if w), "")
             ax.plot(rpm, rel, styles[b % len(styles)], color=col, linewidth=1.2,
                     label=f"{c.label}: branch {b + 1}" + (f" ({wh} at top speed)" if wh else ""))
-    ax.axhline(0.0, color="k", linewidth=0.8)
-    ax.set_xlabel("speed (rpm)")
-    ax.set_ylabel(f"difference from '{reference.label}' (%)")
-    ax.set_title((title + "\n" if title else "") + f"whirl frequencies relative to {reference.label}, "
-                 f"{reference.frame} frame", fontsize=10)
-    ax.grid(True, alpha=0.4)
-    ax.legend(fontsize=7, loc="lower left")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _finish(fig, ax, path, ylabel=f"difference from '{reference.label}' (%)", legend_loc="lower left",
+                   title=(title + "\n" if title else "") + f"whirl frequencies relative to {reference.label}, "
+                   f"{reference.frame} frame")
