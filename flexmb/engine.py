@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 
-from .errors import SimulationFailed
+from .errors import ModelError, SimulationFailed
 from .results import BodyResult, JointResult, Results
 from .scenario.spec import Scenario
 from .solve.integrate import integrate
@@ -62,7 +62,11 @@ def simulate(scenario: Scenario, *, progress=None) -> Results:
     sv = scenario.solver
     t_out = output_times(sv.t_end, sv.output_step)
     y0 = system.initial_state()
-    res = integrate(system.rhs, y0, t_out, method=sv.method, rtol=sv.rtol, atol=sv.atol, progress=progress)
+    if sv.method == "generalized_alpha" and not system.second_order_form:
+        raise ModelError("solver.method: generalized_alpha needs configuration rates equal to velocities; "
+                         "free (free-flyer) joints use quaternions: use method: dop853")
+    res = integrate(system.rhs, y0, t_out, method=sv.method, rtol=sv.rtol, atol=sv.atol, progress=progress,
+                    step=sv.step, rho_inf=sv.rho_inf)
     bodies, joints = collect(system, res.t, res.y)
     out = Results(
         name=scenario.name, time=res.t, bodies=bodies, joints=joints,

@@ -120,6 +120,8 @@ class System:
         self._v = np.zeros(self.skel.nv)
         self._a = np.zeros(self.skel.nv)
         self.prescribed = self.nv_u == 0
+        # y = [q, v] with q̇ = v (what an implicit second-order integrator needs): no quaternions
+        self.second_order_form = not self.free_flyers
         if not self.prescribed:
             for s in self.flex_slots:
                 if not isinstance(s.body, FFRBody) or s.body.inv.Gamma is not None:

@@ -289,7 +289,7 @@ def test_unknown_key_with_did_you_mean():
     line = _line_of("bad_unknown_key.yaml", "rtoll:")
     assert _one(_f("bad_unknown_key.yaml")) == (
         f"{_f('bad_unknown_key.yaml')}:{line}:3: solver.rtoll: unknown key 'rtoll'; "
-        f"did you mean 'rtol'? valid keys: t_end, output_step, rtol, atol, method")
+        f"did you mean 'rtol'? valid keys: t_end, output_step, rtol, atol, method, step, rho_inf")
 
 
 def test_misspelt_driver():
@@ -363,7 +363,7 @@ def test_every_problem_is_reported_together():
         (_line_of(f, "fast"), "drivers.spin.speed: expected an angular speed (e.g. '2250 rpm'), "
                               "got 'fast'"),
         (_line_of(f, "solver:"), "solver: missing required key 't_end'"),
-        (_line_of(f, "rk4"), "solver.method: expected one of dop853, got 'rk4'"),
+        (_line_of(f, "rk4"), "solver.method: expected one of dop853, generalized_alpha, got 'rk4'"),
     ]
     assert len(problems) == len(expected), problems
     for msg, (line, text) in zip(problems, expected):  # sorted by position in the file

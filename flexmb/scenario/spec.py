@@ -171,7 +171,9 @@ class SolverSpec:
     output_step: float              # (s)
     rtol: float = 1e-8
     atol: float | None = None       # None: the integrator chooses from the state scales
-    method: str = "dop853"
+    method: str = "dop853"          # or "generalized_alpha"
+    step: float | None = None       # (s) fixed step of generalized_alpha (default: output_step)
+    rho_inf: float = 0.9            # spectral radius at infinity of generalized_alpha, 0..1
 
 
 @dataclass(frozen=True)

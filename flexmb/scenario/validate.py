@@ -22,7 +22,7 @@ MODES_KEYS = ("speeds", "frame", "joint")
 FRAMES = ("body", "inertial")
 JOINT_KEYS = ("type", "parent", "child", "axis", "origin")
 DRIVER_KINDS = tuple(k.value for k in DriverKind)
-SOLVER_METHODS = ("dop853",)
+SOLVER_METHODS = ("dop853", "generalized_alpha")
 
 
 class Validator(BodyChecks):
@@ -400,7 +400,7 @@ class Validator(BodyChecks):
 
     def solver(self, raw) -> SolverSpec | None:
         p = ("solver",)
-        m = self.mapping(p, raw, ("t_end", "output_step", "rtol", "atol", "method"),
+        m = self.mapping(p, raw, ("t_end", "output_step", "rtol", "atol", "method", "step", "rho_inf"),
                          ("t_end", "output_step"))
         if m is None:
             return None
@@ -424,9 +424,23 @@ class Validator(BodyChecks):
                 return None
         method = self.choice(p + ("method",), m.get("method", ABSENT), SOLVER_METHODS,
                              default="dop853")
-        if None in (t_end, step, rtol, method):
+        h = rho = None
+        if "step" in m:
+            h = self.qty(p + ("step",), m["step"], Kind.TIME, check="positive")
+            if h is None:
+                return None
+        rho = self.qty(p + ("rho_inf",), m.get("rho_inf", ABSENT), Kind.DIMENSIONLESS, default=0.9)
+        if rho is not None and not 0.0 <= rho <= 1.0:
+            self.err(p + ("rho_inf",), f"expected a spectral radius between 0 and 1 (e.g. 0.9), "
+                                       f"got {show_value(m['rho_inf'])}")
+            rho = None
+        for k in ("step", "rho_inf"):
+            if k in m and method == "dop853":
+                self.err(p + (k,), "only for method: generalized_alpha (dop853 chooses its steps from "
+                                   "rtol/atol)", key=True)
+        if None in (t_end, step, rtol, method, rho):
             return None
-        return SolverSpec(t_end, step, rtol, atol, method)
+        return SolverSpec(t_end, step, rtol, atol, method, h, rho)
 
     def modes(self, raw, joints_raw) -> spec.ModesSpec | None:
         p = ("modes",)

@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-METHODS = ("dop853",)
+METHODS = ("dop853", "generalized_alpha")
 
 
 @dataclass
@@ -36,12 +36,24 @@ def default_atol(rtol: float) -> float:
 
 def integrate(rhs: Callable[[float, np.ndarray], np.ndarray], y0: np.ndarray, t_out: np.ndarray, *,
               method: str = "dop853", rtol: float = 1e-8, atol: float | None = None,
-              progress: Callable[[float, float], None] | None = None) -> IntegrationResult:
-    """Integrate ẏ = rhs(t, y) from t_out[0] (where y = y0) to t_out[-1]."""
+              progress: Callable[[float, float], None] | None = None, step: float | None = None,
+              rho_inf: float = 0.9) -> IntegrationResult:
+    """Integrate ẏ = rhs(t, y) from t_out[0] (where y = y0) to t_out[-1].
+
+    ``dop853`` (adaptive, rtol/atol) or ``generalized_alpha`` (implicit, fixed ``step``, numerical
+    damping ρ∞ = ``rho_inf``; needs y = [q, v] with q̇ = v, see ``genalpha``).
+    """
     from scipy.integrate import DOP853
 
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
+    if method == "generalized_alpha":
+        from .genalpha import integrate_generalized_alpha
+        t_out = np.asarray(t_out, float)
+        h = step if step is not None else float(np.min(np.diff(t_out))) if len(t_out) > 1 else 1.0
+        with np.errstate(over="ignore", invalid="ignore"):
+            return integrate_generalized_alpha(rhs, y0, t_out, step=h, rho_inf=rho_inf,
+                                               tol=max(rtol, 1e-14), progress=progress)
     atol = default_atol(rtol) if atol is None else atol
     t_out = np.asarray(t_out, float)
     n = len(t_out)
