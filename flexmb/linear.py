@@ -166,7 +166,8 @@ class Linearizer:
                                  "invariant under a 90 degree turn about the spin axis")
 
     def eigen(self, speed: float):
-        """Eigenvalues s (2n,) and the whirl sense σ (+1 forward, −1 backward, 0 none) in the body frame."""
+        """Eigenvalues s (2n,), the whirl sense σ (+1 forward, −1 backward, 0 none) in the body frame,
+        and whether each mode is mostly bending (2n,) bool."""
         A = self.linear_model(speed).state_matrix()
         s, X = np.linalg.eig(A)
         n = self.n
@@ -182,10 +183,10 @@ class Linearizer:
             sgn = np.sign(s.imag)
             sigma = np.where(bend > 0.5 * tot, -np.sign(w) * np.where(sgn == 0, 1.0, sgn), 0.0)
             sigma = np.where(np.abs(w) < 1e-6, 0.0, sigma)
-            self._bending = bend > 0.5 * tot
+            bending = bend > 0.5 * tot
         else:
-            self._bending = np.zeros(len(s), bool)
-        return s, sigma
+            bending = np.zeros(len(s), bool)
+        return s, sigma, bending
 
 
 def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: str | None = None,
@@ -233,9 +234,9 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
 
 def _row(lin: Linearizer, w: float, frame: str):
     """Frequencies, growth rates and whirl labels at speed w, sorted by frequency then growth."""
-    s, sigma = lin.eigen(w)
+    s, sigma, bending = lin.eigen(w)
     keep = s.imag >= -1e-9 * max(1.0, np.abs(s).max())
-    s, sigma, bending = s[keep], sigma[keep], lin._bending[keep]
+    s, sigma, bending = s[keep], sigma[keep], bending[keep]
     f = np.abs(s.imag)
     direction = sigma
     if frame == "inertial" and w != 0.0:
@@ -255,8 +256,8 @@ def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
         return []
 
     def forward(w):
-        s, sigma = lin.eigen(float(w))
-        keep = (s.imag >= 0) & lin._bending
+        s, sigma, bending = lin.eigen(float(w))
+        keep = (s.imag >= 0) & bending
         f = np.abs(sigma[keep] * np.abs(s.imag[keep]) + w)
         fw = np.sign(sigma[keep] * np.abs(s.imag[keep]) + w) > 0
         return np.sort(f[fw])
