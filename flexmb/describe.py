@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .results import Drawing
-from .surface import body_mesh
+from .surface import BODY_COLOUR, body_mesh
 
 SMALL_DEFLECTION = 0.10
 """Largest elastic displacement, as a fraction of the body's length, that the linear floating-frame
@@ -17,6 +17,14 @@ def drawings(model) -> dict[str, Drawing]:
     """{body: Drawing} of a model's bodies."""
     out = {}
     for b in model.bodies:
+        surface = getattr(b.shapes, "surface", None)
+        if surface is not None:                     # a meshed solid: its boundary facets and nodal shapes
+            v, f, n, S = surface()
+            colours = np.tile(BODY_COLOUR, (len(v), 1))
+            size = float(np.max(v.max(axis=0) - v.min(axis=0)))
+            out[b.name] = Drawing(v, f, n, colours, S, [(np.asarray(p, float), kind) for p, kind in b.shapes.supports()],
+                                  size)
+            continue
         mesh = body_mesh(b.spec)
         if b.shapes is not None:
             S = b.shapes.evaluate(mesh.vertices)
@@ -53,7 +61,7 @@ def small_deflection_warnings(model, results) -> list[str]:
         with np.errstate(over="ignore", invalid="ignore"):
             d = np.sqrt(((q @ Sp.T).reshape(len(t), len(pick), 3) ** 2).sum(-1)).max(axis=1)
         d = np.where(np.isfinite(d), d, np.inf)
-        L = float(b.spec.geometry.length) if b.spec.geometry is not None else br.length
+        L = b.spec.length or br.length
         k = int(np.argmax(d))
         if d[k] > SMALL_DEFLECTION * L:
             first = int(np.argmax(d > SMALL_DEFLECTION * L))

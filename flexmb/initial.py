@@ -51,7 +51,7 @@ class Consistency:
 
 def size_scale(model) -> float:
     """A length (m) for the model: the longest body (or 1 m)."""
-    lengths = [float(b.spec.geometry.length) for b in model.bodies if b.spec.geometry is not None]
+    lengths = [b.spec.length for b in model.bodies]
     return max(lengths, default=1.0) or 1.0
 
 

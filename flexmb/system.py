@@ -36,7 +36,7 @@ def state_scale(model) -> np.ndarray:
     for b in model.bodies:
         if not b.n_f:
             continue
-        length = float(b.spec.geometry.length) if b.spec.geometry is not None else L
+        length = b.spec.length or L
         q_f[b.qf] = ELASTIC_SCALE * length
         from .bodies.ffr import first_frequency
         try:

@@ -6,8 +6,9 @@ import numpy as np
 from ..units import Kind, show_value
 from .check import ABSENT, Checker
 from .spec import (FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary,
-                   Damping, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk,
-                   RigidInertia, RotaryInertia, Section)
+                   Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk,
+                   RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh,
+                   SolidRegion)
 
 BODY_KEYS = ("model", "kind", "geometry", "material", "shapes", "mass", "com", "inertia",
              "formulation", "damping", "point_masses")
@@ -16,7 +17,9 @@ BEAM_MODES_KEYS = ("boundary", "axial", "bending", "bending_directions", "rotary
 SECTION_KINDS = ("circle", "annulus", "rectangle", "general")
 GENERAL_KEYS = ("area", "second_moment", "second_moment_y", "second_moment_z", "polar_moment")
 BEAM_FE_KEYS = ("theory", "segments", "disks", "reduction", "supports", "shear_coefficient")
-SHAPE_KINDS = ("beam_modes", "beam_fe")
+FE_SOLID_KEYS = ("mesh", "element", "supports", "reduction")
+SHAPE_KINDS = ("beam_modes", "beam_fe", "fe_solid")
+OWN_GEOMETRY = {"beam_fe": "its segments give the length and the sections", "fe_solid": "its mesh is the body"}
 
 
 class BodyChecks(Checker):
@@ -34,13 +37,13 @@ class BodyChecks(Checker):
                 if k in m:
                     self.err(p + (k,), "not allowed for a flexible body (its inertia follows "
                                        "from geometry and material)", key=True)
-            fe = isinstance(m.get("shapes"), dict) and "beam_fe" in m["shapes"]
+            own = [k for k in OWN_GEOMETRY if isinstance(m.get("shapes"), dict) and k in m["shapes"]]
+            fe = bool(own)
             for k in ("material", "shapes") if fe else ("geometry", "material", "shapes"):
                 if k not in m:
                     self.missing(p, k)
             if fe and "geometry" in m:
-                self.err(p + ("geometry",), "not allowed with shapes.beam_fe (its segments give the length and "
-                                            "the sections)", key=True)
+                self.err(p + ("geometry",), f"not allowed with shapes.{own[0]} ({OWN_GEOMETRY[own[0]]})", key=True)
             geometry = self.geometry(p + ("geometry",), m["geometry"]) if "geometry" in m and not fe else None
             material = self.material(p + ("material",), m["material"]) if "material" in m else None
             shapes = self.shapes(p + ("shapes",), m["shapes"]) if "shapes" in m else None
@@ -52,9 +55,13 @@ class BodyChecks(Checker):
             masses = self.point_masses(p + ("point_masses",), m.get("point_masses", ABSENT))
             if formulation is None or masses is None or ("damping" in m and damping is None):
                 return None
-            if formulation == "classical" and isinstance(shapes, BeamFE):
+            if formulation == "classical" and isinstance(shapes, (BeamFE, FESolid)):
                 self.err(p + ("formulation",), "the classical formulation (eq. 5) is built on analytic beam "
-                         "modes; expected formulation: multibody with shapes.beam_fe, got classical")
+                         f"modes; expected formulation: multibody with shapes.{shapes.type_name}, got classical")
+                return None
+            if isinstance(shapes, FESolid) and material is not None and not material.shear_modulus > 0:
+                self.err(p + ("material",), "a solid's elasticity needs its Poisson ratio: expected poisson_ratio "
+                         "(or shear_modulus), got neither", key=True)
                 return None
             if formulation == "classical" and shapes is not None and shapes.geometric_stiffening:
                 self.err(p + ("formulation",), "the classical formulation (eq. 5) has no geometric stiffening; "
@@ -206,7 +213,7 @@ class BodyChecks(Checker):
             return None
         return Material(e, rho, g)
 
-    def shapes(self, p, raw) -> BeamModes | BeamFE | None:
+    def shapes(self, p, raw) -> BeamModes | BeamFE | FESolid | None:
         m = self.mapping(p, raw, SHAPE_KINDS)
         if m is None:
             return None
@@ -216,6 +223,8 @@ class BodyChecks(Checker):
             return None
         if "beam_fe" in m:
             return self.beam_fe(p + ("beam_fe",), m["beam_fe"])
+        if "fe_solid" in m:
+            return self.fe_solid(p + ("fe_solid",), m["fe_solid"])
         q = p + ("beam_modes",)
         b = self.mapping(q, m["beam_modes"], BEAM_MODES_KEYS, ("boundary",))
         if b is None:
@@ -269,6 +278,170 @@ class BodyChecks(Checker):
             self.err(q + ("reduction",), "expected at least one coordinate (modes, axial or torsion > 0), got none")
             return None
         return spec
+
+    # ------------------------------------------------------------------ fe_solid
+    def fe_solid(self, q, raw) -> FESolid | None:
+        b = self.mapping(q, raw, FE_SOLID_KEYS, ("mesh", "reduction"))
+        if b is None:
+            return None
+        element = self.choice(q + ("element",), b.get("element", ABSENT), ["linear", "quadratic"],
+                              default="quadratic")
+        mesh = self.solid_mesh(q + ("mesh",), b["mesh"]) if "mesh" in b else None
+        if mesh is None or element is None:
+            return None
+        from ..errors import ModelError
+        from ..shapes import fe_solid as fe
+        try:
+            skm = fe.build_mesh(mesh)
+            problem = fe.mesh_problem(skm)
+        except ModelError as exc:
+            self.err(q + ("mesh",), str(exc))
+            return None
+        if problem:
+            self.err(q + ("mesh",), problem)
+            return None
+        nodes = fe.node_positions(skm, element)
+        surf_idx = fe.surface_nodes(skm, element)
+        surf = nodes[:, surf_idx]
+        supports = self.solid_regions(q + ("supports",), b.get("supports", ABSENT), nodes, "support", True)
+        red = self.solid_reduction(q + ("reduction",), b.get("reduction", ABSENT), surf) if "reduction" in b else None
+        if supports is None or red is None:
+            return None
+        held = [fe.within(nodes, s.at, s.radius) for s in supports]
+        for k, itf in enumerate(red["interfaces"]):
+            tied = fe.within(surf, itf.at, itf.radius)
+            if fe.tie_rank(surf[:, tied], itf.at) < 6:
+                self.err(q + ("reduction", "interfaces", k, "radius"), f"expected a radius that ties at least three "
+                         f"surface nodes not in one line to the point (to carry its rotation), got {len(tied)} "
+                         f"node{'s' if len(tied) != 1 else ''} within {itf.radius:g} m")
+                return None
+            for j, h in enumerate(held):
+                if np.intersect1d(h, surf_idx[tied]).size:
+                    self.err(q + ("reduction", "interfaces", k), f"ties nodes that supports[{j}] holds; expected an "
+                             "interface apart from the supports")
+                    return None
+        spec = FESolid(mesh, element, supports=supports, **red)
+        if not spec.names():
+            self.err(q + ("reduction", "modes"), "expected at least one coordinate (modes > 0 or an interface), got none")
+            return None
+        return spec
+
+    def solid_mesh(self, p, raw) -> SolidMesh | None:
+        m = self.mapping(p, raw, ("box", "cylinder", "file"))
+        if m is None:
+            return None
+        if len(m) != 1:
+            self.err(p, f"expected exactly one of box, cylinder, file, got {' and '.join(m) if m else 'none'}")
+            return None
+        if "file" in m:
+            return self.mesh_file(p + ("file",), m["file"])
+        if "box" in m:
+            q = p + ("box",)
+            b = self.mapping(q, m["box"], ("size", "cells"), ("size", "cells"))
+            if b is None:
+                return None
+            size = self.vector(q + ("size",), b.get("size", ABSENT), Kind.LENGTH)
+            cells = self.counts(q + ("cells",), b.get("cells", ABSENT), 3)
+            if size is None or cells is None:
+                return None
+            if not (size > 0).all():
+                self.err(q + ("size",), f"expected three positive lengths, got {show_value(b['size'])}")
+                return None
+            L, w, h = (float(x) for x in size)
+            return SolidMesh("box", (L, w, h), cells, bounds=((0.0, -w / 2, -h / 2), (L, w / 2, h / 2)))
+        q = p + ("cylinder",)
+        keys = ("length", "diameter", "cells_along", "cells_across")
+        c = self.mapping(q, m["cylinder"], keys, keys[:2])
+        if c is None:
+            return None
+        L = self.qty(q + ("length",), c.get("length", ABSENT), Kind.LENGTH, check="positive")
+        d = self.qty(q + ("diameter",), c.get("diameter", ABSENT), Kind.LENGTH, check="positive")
+        na = self.integer(q + ("cells_along",), c.get("cells_along", ABSENT), minimum=1, default=20)
+        nc = self.integer(q + ("cells_across",), c.get("cells_across", ABSENT), minimum=1, default=4)
+        if None in (L, d, na, nc):
+            return None
+        return SolidMesh("cylinder", (L, d), (na, nc), bounds=((0.0, -d / 2, -d / 2), (L, d / 2, d / 2)))
+
+    def counts(self, p, value, n):
+        if not (isinstance(value, list) and len(value) == n and all(isinstance(v, int) and not isinstance(v, bool)
+                                                                   and v >= 1 for v in value)):
+            self.err(p, f"expected a list of {n} positive integers, got {show_value(value)}")
+            return None
+        return tuple(int(v) for v in value)
+
+    def mesh_file(self, p, value) -> SolidMesh | None:
+        import hashlib
+        import os
+        if not isinstance(value, str) or not value:
+            self.err(p, f"expected the path of a mesh file, got {show_value(value)}")
+            return None
+        mark, _ = self.ctx.mark_of(tuple(p))
+        base = os.path.dirname(os.path.abspath(mark.file)) if mark is not None and mark.override is None else os.getcwd()
+        path = os.path.normpath(os.path.join(base, os.path.expanduser(value)))
+        try:
+            with open(path, "rb") as fh:
+                digest = hashlib.sha256(fh.read()).hexdigest()
+        except OSError as exc:
+            self.err(p, f"expected a readable mesh file, got {value!r} ({exc.strerror}: {path})")
+            return None
+        from ..errors import ModelError
+        from ..shapes.fe_solid import build_mesh
+        spec = SolidMesh("file", file=path, digest=digest)
+        try:
+            mesh = build_mesh(spec)
+        except ModelError as exc:
+            self.err(p, str(exc))
+            return None
+        lo, hi = mesh.p.min(axis=1), mesh.p.max(axis=1)
+        return SolidMesh("file", file=path, digest=digest, bounds=(tuple(map(float, lo)), tuple(map(float, hi))))
+
+    def solid_regions(self, p, value, nodes, what, directions):
+        value = self.listed(p, value, "{at, radius" + (", directions" if directions else "") + "} mappings")
+        if not value:
+            return None if value is None else ()
+        from ..shapes.fe_solid import nearest_distance, within
+        out = []
+        for i, item in enumerate(value):
+            keys = ("at", "radius", "directions") if directions else ("at", "radius")
+            m = self.mapping(p + (i,), item, keys, ("at", "radius"))
+            if m is None:
+                return None
+            at = self.vector(p + (i, "at"), m.get("at", ABSENT), Kind.LENGTH)
+            r = self.qty(p + (i, "radius"), m.get("radius", ABSENT), Kind.LENGTH, check="positive")
+            dirs = list(SOLID_DIRECTIONS)
+            if directions:
+                dirs = m.get("directions", dirs)
+                if not (isinstance(dirs, list) and dirs and all(isinstance(d, str) and d in SOLID_DIRECTIONS
+                                                                for d in dirs) and len(set(dirs)) == len(dirs)):
+                    self.err(p + (i, "directions"), f"expected a list of distinct directions from "
+                             f"[{', '.join(SOLID_DIRECTIONS)}], got {show_value(dirs)}")
+                    return None
+            if at is None or r is None:
+                return None
+            if not len(within(nodes, at, r)):
+                self.err(p + (i, "radius"), f"expected a radius that catches a node of the mesh, got "
+                         f"{show_value(m['radius'])} (the nearest {what} node is {nearest_distance(nodes, at):.4g} m "
+                         "from the point)")
+                return None
+            out.append(SolidRegion(tuple(float(x) for x in at), r, tuple(d for d in SOLID_DIRECTIONS if d in dirs)))
+        return tuple(out)
+
+    def solid_reduction(self, p, raw, surface):
+        m = self.mapping(p, raw, ("method", "modes", "interfaces"), ("method",))
+        if m is None:
+            return None
+        method = self.choice(p + ("method",), m.get("method", ABSENT), [r.value for r in Reduction])
+        modes = self.integer(p + ("modes",), m.get("modes", ABSENT), default=8)
+        if method is None or modes is None:
+            return None
+        if method == "craig_bampton" and not m.get("interfaces"):
+            self.err(p + ("interfaces",), "expected a list of {at, radius} interface points (Craig-Bampton), got "
+                     + (show_value(m["interfaces"]) if "interfaces" in m else "none"))
+            return None
+        itf = self.solid_regions(p + ("interfaces",), m.get("interfaces", ABSENT), surface, "surface", False)
+        if itf is None:
+            return None
+        return {"method": Reduction(method), "modes": modes, "interfaces": itf}
 
     def segments(self, p, value):
         if not (isinstance(value, list) and value):

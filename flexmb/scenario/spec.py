@@ -277,6 +277,66 @@ class BeamFE:
         return tuple(f"{fam}.{k}" for fam in ("axial", "torsion", "y", "z") for k in range(1, c[fam] + 1))
 
 
+SOLID_DIRECTIONS = ("x", "y", "z")
+"""Nodal degrees of freedom of a solid finite element: displacements, body axes."""
+
+
+@dataclass(frozen=True)
+class SolidMesh:
+    """The mesh of an ``fe_solid`` body: a built-in ``box`` (``size`` (L, w, h) m, ``cells`` (n_x, n_y, n_z))
+    or ``cylinder`` (``size`` (L, d) m, ``cells`` (along, across)) along the body's x axis, or a mesh ``file``
+    (absolute path; ``digest`` the SHA-256 of its bytes). ``bounds`` ((x, y, z) min, (x, y, z) max) m."""
+    kind: str
+    size: tuple[float, ...] = ()
+    cells: tuple[int, ...] = ()
+    file: str = ""
+    digest: str = ""
+    bounds: tuple = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+    @property
+    def length(self) -> float:
+        """Largest extent of the mesh (m): the length of a body along x for most meshes."""
+        lo, hi = np.asarray(self.bounds[0], float), np.asarray(self.bounds[1], float)
+        return float(np.max(hi - lo))
+
+
+@dataclass(frozen=True)
+class SolidRegion:
+    """The mesh nodes within ``radius`` (m) of the point ``at`` (m, body axes): held in ``directions`` (a
+    support) or tied to the body point ``at`` (an interface)."""
+    at: tuple[float, float, float]
+    radius: float
+    directions: tuple[str, ...] = SOLID_DIRECTIONS
+
+
+@dataclass(frozen=True)
+class FESolid:
+    """Solid finite-element shapes: linear or quadratic tetrahedra on ``mesh``, nodes held by ``supports``,
+    reduced by ``method`` to ``modes`` coordinates (Craig-Bampton adds six per ``interfaces`` point, less
+    those its supports hold); see ``flexmb.shapes.solid``."""
+    mesh: SolidMesh
+    element: str = "quadratic"
+    supports: tuple[SolidRegion, ...] = ()
+    method: Reduction = Reduction.MODES
+    modes: int = 8
+    interfaces: tuple[SolidRegion, ...] = ()
+    type_name = "fe_solid"
+    geometric_stiffening = False    # no second-order field
+    rotary_inertia = RotaryInertia.CONSISTENT   # the solid's own inertia, whole
+
+    @property
+    def length(self) -> float:
+        return self.mesh.length
+
+    @property
+    def interface_coordinates(self) -> int:
+        """Coordinates the interfaces add (Craig-Bampton): six per interface point."""
+        return 6 * len(self.interfaces) if self.method is Reduction.CRAIG_BAMPTON else 0
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(f"mode.{k}" for k in range(1, self.modes + self.interface_coordinates + 1))
+
+
 @dataclass(frozen=True)
 class RigidInertia:
     """Explicit rigid-body inertia: mass (kg), centre of mass (m, body axes), and the
@@ -313,12 +373,19 @@ class BodySpec:
     kind: BodyKind
     geometry: Geometry | None = None
     material: Material | None = None
-    shapes: BeamModes | BeamFE | None = None   # flexible bodies only
+    shapes: BeamModes | BeamFE | FESolid | None = None   # flexible bodies only
     inertia: RigidInertia | None = None      # rigid bodies given by mass/com/inertia instead of geometry
     formulation: Formulation = Formulation.MULTIBODY
     damping: Damping | None = None
     point_masses: tuple[PointMass, ...] = ()
     source: str = ""                # 'file:line:col' of the body's key (for messages)
+
+    @property
+    def length(self) -> float:
+        """The body's length (m): its geometry's, or its mesh's largest extent (0: neither)."""
+        if self.geometry is not None:
+            return float(self.geometry.length)
+        return float(getattr(self.shapes, "length", 0.0))
 
     @property
     def n_f(self) -> int:

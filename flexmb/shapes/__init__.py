@@ -18,7 +18,7 @@ from .beam import (  # noqa: E402, F401
     section_properties,
 )
 
-from . import beam_fe  # noqa: E402, F401  (registers beam_fe)
+from . import beam_fe, solid  # noqa: E402, F401  (register beam_fe, fe_solid)
 
 
 def shape_set(spec) -> ShapeSet:

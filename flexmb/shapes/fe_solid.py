@@ -1,5 +1,6 @@
-"""Tetrahedral solid finite elements: meshes of boxes and cylinders and their elasticity and mass matrices
-(the foundation of the coming ``fe_solid`` shape set; assembly by scikit-fem).
+"""Tetrahedral solid finite elements: meshes of boxes and cylinders (or read from a file by meshio), their
+checks, the nodes of linear and quadratic elements, and the elasticity and mass matrices (assembly by
+scikit-fem); the ``fe_solid`` shape set (``flexmb.shapes.solid``) is built on them.
 
 Meshes run along the body's x axis from 0 to the length, the section centred on it (as beams do):
 - ``box_mesh(size, cells)``: a tensor grid of ``cells`` = (n_x, n_y, n_z) bricks, each split into tetrahedra
@@ -15,6 +16,8 @@ elasticity with the Lamé parameters λ = Eν/((1 + ν)(1 − 2ν)), μ = E/(2(1
 frequencies against beam theory.
 """
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -56,6 +59,139 @@ def cylinder_mesh(length: float, diameter: float, cells_along: int, cells_across
     x, u, v = m.p
     p = np.vstack([x, r * u * np.sqrt(1 - 0.5 * v * v), r * v * np.sqrt(1 - 0.5 * u * u)])
     return skfem.MeshTet(p, m.t)
+
+
+def read_mesh(path: str):
+    """The tetrahedra of a mesh file (gmsh .msh, VTK/VTU, Abaqus .inp, … whatever meshio reads), straight-sided:
+    a quadratic mesh's corner nodes only (the quadratic element puts its own mid-edge nodes back). Raises
+    ``ModelError`` (one line) for an unreadable file or one without tetrahedra."""
+    skfem = _skfem()
+    try:
+        import meshio
+    except ImportError as exc:                      # pragma: no cover - a dependency of the package
+        raise ModelError("mesh files need meshio (pip install meshio)") from exc
+    try:
+        m = meshio.read(path)
+    except Exception as exc:                        # noqa: BLE001 - meshio raises many kinds
+        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ModelError(f"cannot read the mesh file {path}: {why}") from None
+    tets = [c.data[:, :4] for c in m.cells if c.type in ("tetra", "tetra10")]
+    if not tets or not sum(len(t) for t in tets):
+        kinds = ", ".join(sorted({c.type for c in m.cells})) or "no cells"
+        raise ModelError(f"the mesh file {path} has no tetrahedra (found: {kinds})")
+    t = np.concatenate(tets).astype(np.int64)
+    used = np.unique(t)
+    renum = np.full(len(m.points), -1, np.int64)
+    renum[used] = np.arange(len(used))
+    p = np.asarray(m.points, float)[used]
+    if p.shape[1] == 2:
+        raise ModelError(f"the mesh file {path} is two-dimensional; expected 3-D points")
+    return skfem.MeshTet(np.ascontiguousarray(p.T), np.ascontiguousarray(renum[t].T))
+
+
+def build_mesh(spec):
+    """The scikit-fem mesh of a ``SolidMesh`` description (``flexmb.scenario.spec``), cached by it."""
+    return _build_mesh(spec)
+
+
+@functools.lru_cache(maxsize=4)
+def _build_mesh(spec):
+    if spec.kind == "box":
+        return box_mesh(spec.size, spec.cells)
+    if spec.kind == "cylinder":
+        return cylinder_mesh(spec.size[0], spec.size[1], *spec.cells)
+    return read_mesh(spec.file)
+
+
+def signed_volumes(mesh) -> np.ndarray:
+    p, t = mesh.p, mesh.t
+    a, b, c, d = (p[:, t[k]] for k in range(4))
+    return np.einsum("ij,ij->j", b - a, np.cross(c - a, d - a, axis=0)) / 6.0
+
+
+def boundary_volume(mesh) -> float:
+    """Volume enclosed by the mesh's boundary facets, (1/3) ∮ x·n dA with each facet's normal pointing away
+    from its own tetrahedron: equal to the sum of the elements' volumes for a valid mesh, smaller when elements
+    overlap (an inverted element folds the mesh over itself)."""
+    p = mesh.p
+    f = mesh.facets[:, mesh.boundary_facets()]
+    t = mesh.t[:, mesh.f2t[0, mesh.boundary_facets()]]
+    a, b, c = (p[:, f[k]] for k in range(3))
+    n = 0.5 * np.cross(b - a, c - a, axis=0)
+    inner = p[:, t].sum(axis=1) / 4.0                                   # the tetrahedron's centroid
+    sgn = np.sign(np.einsum("ij,ij->j", n, (a + b + c) / 3.0 - inner))
+    return float(np.einsum("ij,ij->j", sgn * n, (a + b + c) / 3.0).sum() / 3.0)
+
+
+def mesh_problem(mesh) -> str:
+    """What is wrong with a mesh for the elements ('' if nothing): flat or inverted (overlapping) tetrahedra."""
+    if mesh.t.shape[1] == 0:
+        return "the mesh has no tetrahedra"
+    flat = flat_elements(mesh)
+    if flat:
+        return f"expected tetrahedra with a volume, got {flat} flat ones (four nodes in a plane)"
+    vol = np.abs(signed_volumes(mesh))
+    enclosed = boundary_volume(mesh)
+    if vol.sum() > enclosed * (1 + 1e-9) + 1e-12 * vol.sum():
+        s = np.sign(signed_volumes(mesh))
+        few = int(min(np.sum(s > 0), np.sum(s < 0)))
+        return (f"expected elements that do not overlap, got a mesh folded over itself (elements' volume "
+                f"{vol.sum():.6g} m^3 against {enclosed:.6g} m^3 inside its surface; {few} elements turned the "
+                f"other way: inverted)")
+    return ""
+
+
+def node_positions(mesh, element: str) -> np.ndarray:
+    """(3, n_nodes) positions of the element's nodes: the vertices, then (quadratic) the edges' midpoints in
+    scikit-fem's edge order (the numbering of its scalar basis)."""
+    if element == "linear":
+        return mesh.p
+    e = mesh.edges
+    return np.hstack([mesh.p, 0.5 * (mesh.p[:, e[0]] + mesh.p[:, e[1]])])
+
+
+def surface_nodes(mesh, element: str) -> np.ndarray:
+    """Indices (into ``node_positions``) of the nodes on the boundary."""
+    bf = mesh.boundary_facets()
+    out = [np.unique(mesh.facets[:, bf])]
+    if element == "quadratic":
+        out.append(mesh.p.shape[1] + _boundary_edges(mesh))
+    return np.unique(np.concatenate(out))
+
+
+def _boundary_edges(mesh) -> np.ndarray:
+    """Edges of the boundary facets (both ends on the facet)."""
+    bf = mesh.facets[:, mesh.boundary_facets()]
+    pairs = np.concatenate([np.sort(bf[[i, j]], axis=0) for i, j in ((0, 1), (1, 2), (0, 2))], axis=1)
+    edges = np.sort(mesh.edges, axis=0)
+    key = edges[0] * (mesh.p.shape[1] + 1) + edges[1]
+    want = np.unique(pairs[0] * (mesh.p.shape[1] + 1) + pairs[1])
+    return np.flatnonzero(np.isin(key, want))
+
+
+def within(nodes: np.ndarray, at, radius: float) -> np.ndarray:
+    """Indices of the nodes (3, n) within ``radius`` of the point ``at`` (a relative 1e-9 to spare)."""
+    d = np.linalg.norm(nodes - np.asarray(at, float)[:, None], axis=0)
+    return np.flatnonzero(d <= float(radius) * (1 + 1e-9))
+
+
+def nearest_distance(nodes: np.ndarray, at) -> float:
+    return float(np.linalg.norm(nodes - np.asarray(at, float)[:, None], axis=0).min())
+
+
+def tie_rank(nodes: np.ndarray, at) -> int:
+    """Rank of the rigid tie of these nodes (3, k) to the point ``at``: 6 when their motion fixes the point's
+    translation and rotation (at least three nodes not in one line)."""
+    r = nodes - np.asarray(at, float)[:, None]
+    rows = []
+    for k in range(r.shape[1]):
+        x, y, z = r[:, k]
+        rows.append(np.array([[1, 0, 0, 0, z, -y], [0, 1, 0, -z, 0, x], [0, 0, 1, y, -x, 0]], float))
+    A = np.vstack(rows) if rows else np.zeros((0, 6))
+    if not len(A):
+        return 0
+    sv = np.linalg.svd(A / max(np.abs(A).max(), 1.0), compute_uv=False)
+    return int(np.sum(sv > 1e-9 * sv[0]))
 
 
 def mesh_volume(mesh) -> float:

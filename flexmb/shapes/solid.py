@@ -1,0 +1,415 @@
+"""``fe_solid``: shape functions of a 3-D solid from tetrahedral finite elements, reduced to a few coordinates.
+
+The model. Linear or quadratic tetrahedra (``flexmb.shapes.fe_solid``: isotropic elasticity, the consistent
+mass matrix), three displacement degrees of freedom per node in body axes. Supports hold the nodes within their
+radius in the directions they name (u = 0 there). An interface is a body point P tied rigidly to the surface nodes
+within its radius (a rigid coupling, as an RBE2 element or Abaqus' kinematic coupling): each tied node moves as
+u_i = u_P + θ_P × (x_i − P), so the interface has six degrees of freedom (u_P, θ_P), and the joint, force
+element or output at P sees exactly the motion of the patch it is tied to. The full model's degrees of freedom
+are then z (free nodal displacements, the interfaces' six each), u = T z.
+
+Reduction:
+- ``modes``: the lowest modes of the held model (shift-invert Lanczos, ``scipy.sparse.linalg.eigsh``). Rigid motions
+  that no support holds are included exactly (M-orthonormal translations and rotations) as the first coordinates;
+- ``craig_bampton``: the interfaces' degrees of freedom with their static constraint modes Ψ = −K_II⁻¹ K_IB and the
+  lowest ``modes`` fixed-interface modes; the reduced basis is then diagonalised (its own modes).
+Each coordinate is scaled to a largest nodal displacement component of 1 (positive). Near-degenerate pairs of
+bending modes (a round or square section's two planes, which the mesh splits by round-off or its own slight
+asymmetry) are turned within their pair to the combinations with the least and the most y-motion, so that they
+read as bending in y and in z; the reduced stiffness then has the small coupling of the split.
+
+The coordinates are ``mode.1`` … in order of frequency; each carries the kind and direction its motion shows
+(axial when x-motion dominates, torsion when the motion is tangential about the x axis, else bending in y or z),
+used for whirl directions and axisymmetry only.
+
+Invariants: ``mass_rule`` gives the elements' Gauss points (the rule of the basis, exact for the mass of the
+element's polynomials: degree 4 for quadratic elements on straight-sided tetrahedra, so ∫ρ SᵀS = Φᵀ M Φ and the
+first and second moments are exact), their weights ρ |det J| w and S = N Φ there. S(P) and Ψ(P) = ½ ∇ × u at a
+body point from the element that contains it (an interface point: its own six degrees of freedom).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ModelError
+from ..scenario.spec import FESolid, Reduction, SOLID_DIRECTIONS
+from . import SHAPES
+from .base import Coordinate, CoordinateKind, ShapeSet
+from .fe_solid import (assemble, build_mesh, node_positions, surface_nodes, tie_rank, within)
+
+PAIR_TOLERANCE = 2e-3
+"""Relative frequency split below which two bending modes are taken as one pair of planes."""
+
+
+def _skew_rows(r: np.ndarray) -> np.ndarray:
+    """(k, 3, 3): the matrices of θ ↦ θ × r for arms r (k, 3)."""
+    out = np.zeros((len(r), 3, 3))
+    x, y, z = r[:, 0], r[:, 1], r[:, 2]
+    out[:, 0, 1], out[:, 0, 2] = z, -y
+    out[:, 1, 0], out[:, 1, 2] = -z, x
+    out[:, 2, 0], out[:, 2, 1] = y, -x
+    return out
+
+
+class SolidShapeSet(ShapeSet):
+    """Shape functions of an ``fe_solid`` body (see the module docstring).
+
+    Attributes: ``mesh`` (scikit-fem), ``nodes`` (3, n_n) m, ``K``, ``M`` the full FE matrices (3 n_n)² (sparse),
+    ``basis`` (3 n_n, n_f) the coordinates' nodal displacements, ``interface_basis`` (n_i, 6, n_f) the interface
+    points' (u, θ), ``frequencies`` (rad/s) of the held, non-rotating body per coordinate.
+    """
+
+    def __init__(self, spec: FESolid, geometry, material):
+        import skfem
+        self.spec = spec
+        self.material = material
+        E, G, rho = float(material.youngs_modulus), float(material.shear_modulus), float(material.density)
+        if not G > 0:
+            raise ModelError("material.poisson_ratio (or shear_modulus): a solid needs its Poisson ratio, got none")
+        nu = E / (2.0 * G) - 1.0
+        self.mesh = build_mesh(spec.mesh)
+        self.K, self.M, self._vb = assemble(self.mesh, youngs_modulus=E, poisson_ratio=nu, density=rho,
+                                            element=spec.element)
+        el = skfem.ElementTetP2() if spec.element == "quadratic" else skfem.ElementTetP1()
+        self._sb = skfem.Basis(self.mesh, el)                          # point evaluation only
+        self.nodes = node_positions(self.mesh, spec.element)
+        self.n_nodes = self.nodes.shape[1]
+        if self._sb.N != self.n_nodes:                                   # pragma: no cover - a scikit-fem change
+            raise ModelError("fe_solid: the element's node numbering is not the expected one")
+        self._transformation()
+        self._reduce()
+        self._tet_maps()
+
+    # ------------------------------------------------------------------ supports and rigid ties
+    def _transformation(self) -> None:
+        """T (3 n_n, n_z): full displacements from the free nodal DOFs and the interfaces' six each."""
+        import scipy.sparse as sp
+        n = 3 * self.n_nodes
+        held = np.zeros(n, bool)
+        for s in self.spec.supports:
+            ids = within(self.nodes, s.at, s.radius)
+            for d in s.directions:
+                held[3 * ids + SOLID_DIRECTIONS.index(d)] = True
+        slave = np.zeros(n, bool)
+        surf = surface_nodes(self.mesh, self.spec.element)
+        ties = []
+        for k, itf in enumerate(self.spec.interfaces):
+            ids = surf[within(self.nodes[:, surf], itf.at, itf.radius)]
+            if tie_rank(self.nodes[:, ids], itf.at) < 6:
+                raise ModelError(f"fe_solid.reduction.interfaces[{k}]: the surface nodes within {itf.radius:g} m of "
+                                 f"{list(itf.at)} do not fix a rigid motion (need three not in one line); expected a "
+                                 "larger radius")
+            dofs = (3 * ids[:, None] + np.arange(3)).ravel()
+            if held[dofs].any() or slave[dofs].any():
+                raise ModelError(f"fe_solid.reduction.interfaces[{k}]: ties nodes that a support holds or another "
+                                 "interface ties; expected separate patches")
+            slave[dofs] = True
+            ties.append(ids)
+        free = np.flatnonzero(~held & ~slave)
+        n_z = len(free) + 6 * len(ties)
+        rows, cols, vals = [free], [np.arange(len(free))], [np.ones(len(free))]
+        for k, (ids, itf) in enumerate(zip(ties, self.spec.interfaces)):
+            c0 = len(free) + 6 * k
+            arm = self.nodes[:, ids].T - np.asarray(itf.at, float)
+            X = _skew_rows(arm)                                          # u_i = u_P + X_i θ_P
+            for a in range(3):
+                rows.append(3 * ids + a)
+                cols.append(np.full(len(ids), c0 + a))
+                vals.append(np.ones(len(ids)))
+                for b in range(3):
+                    rows.append(3 * ids + a)
+                    cols.append(np.full(len(ids), c0 + 3 + b))
+                    vals.append(X[:, a, b])
+        T = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n_z))
+        T.eliminate_zeros()
+        self._T, self._free, self._held = T, free, held
+        self._n_interface = len(ties)
+        self._Kz = (T.T @ self.K @ T).tocsc()
+        self._Mz = (T.T @ self.M @ T).tocsc()
+
+    def _rigid_z(self) -> np.ndarray:
+        """(n_z, r): the rigid motions (translations, rotations about the centre of the nodes) that the supports
+        allow, in z coordinates, M-orthonormal."""
+        c = self.nodes.mean(axis=1)
+        R = np.zeros((self.n_nodes, 3, 6))
+        R[:, :, :3] = np.eye(3)
+        R[:, :, 3:] = _skew_rows(self.nodes.T - c)                      # u = t + ω × r
+        R = R.reshape(3 * self.n_nodes, 6)
+        comb = np.eye(6)
+        Rh = R[self._held]
+        if Rh.shape[0]:
+            _, sv, vh = np.linalg.svd(Rh, full_matrices=True)
+            rank = int(np.sum(sv > 1e-12 * max(sv.max(), 1.0)))
+            comb = vh[rank:].T
+        n_z = self._Kz.shape[0]
+        if not comb.shape[1]:
+            return np.zeros((n_z, 0))
+        Rz = np.zeros((n_z, 6))
+        Rz[:len(self._free)] = R[self._free]
+        for k, itf in enumerate(self.spec.interfaces):                  # the interface point's (u_P, θ_P)
+            c0 = len(self._free) + 6 * k
+            Rz[c0:c0 + 3, :3] = np.eye(3)
+            Rz[c0:c0 + 3, 3:] = _skew_rows((np.asarray(itf.at, float) - c)[None])[0]
+            Rz[c0 + 3:c0 + 6, 3:] = np.eye(3)
+        Rz = Rz @ comb
+        G = Rz.T @ (self._Mz @ Rz)
+        return Rz @ np.linalg.inv(np.linalg.cholesky(0.5 * (G + G.T))).T
+
+    # ------------------------------------------------------------------ reduction
+    def _eig(self, K, M, k: int):
+        """The k lowest (λ, V) of K v = λ M v (sparse, symmetric), M-orthonormal."""
+        import scipy.linalg
+        import scipy.sparse.linalg as sla
+        n = K.shape[0]
+        if k <= 0:
+            return np.zeros(0), np.zeros((n, 0))
+        if n <= 600 or k >= n - 1:
+            lam, V = scipy.linalg.eigh(K.toarray(), M.toarray(), subset_by_index=(0, min(k, n) - 1))
+            return lam, V
+        scale = float(np.mean(K.diagonal()) / np.mean(M.diagonal()))
+        sigma = -1e-6 * scale                                           # K − σM definite even with rigid modes
+        lam, V = sla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", tol=1e-12)
+        order = np.argsort(lam)
+        return lam[order], V[:, order]
+
+    def _reduce(self) -> None:
+        import scipy.linalg
+        import scipy.sparse.linalg as sla
+        spec = self.spec
+        n_z = self._Kz.shape[0]
+        n_b = 6 * self._n_interface
+        count = len(spec.names())
+        if count > n_z:
+            raise ModelError(f"shapes.fe_solid: {count} coordinates asked for, but the held mesh has only {n_z} "
+                             "degrees of freedom (refine the mesh or ask for fewer)")
+        if spec.method is Reduction.CRAIG_BAMPTON:
+            I = np.arange(n_z - n_b)
+            B = np.arange(n_z - n_b, n_z)
+            Kii, Kib = self._Kz[I][:, I].tocsc(), self._Kz[I][:, B]
+            try:
+                lu = sla.splu(Kii)
+            except RuntimeError:
+                raise ModelError("shapes.fe_solid: the interior is not held once the interfaces are fixed "
+                                 "(Craig-Bampton needs K_II regular)") from None
+            Psi = -lu.solve(Kib.toarray())
+            _, Phi = self._eig(Kii, self._Mz[I][:, I].tocsc(), spec.modes)
+            Tcb = np.zeros((n_z, n_b + spec.modes))
+            Tcb[np.ix_(I, np.arange(n_b))] = Psi
+            Tcb[np.ix_(B, np.arange(n_b))] = np.eye(n_b)
+            Tcb[np.ix_(I, np.arange(n_b, n_b + spec.modes))] = Phi
+            kr, mr = Tcb.T @ (self._Kz @ Tcb), Tcb.T @ (self._Mz @ Tcb)
+            lam, V = scipy.linalg.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T))
+            Z = Tcb @ V
+            top = max(float(lam.max()), 1e-300)
+            rigid = lam <= 1e-8 * top
+            if rigid.any():                                            # rigid motions exactly (free body)
+                R = self._rigid_z()
+                r = min(R.shape[1], int(rigid.sum()))
+                Z[:, :r] = R[:, :r]
+                lam[:r] = 0.0
+        else:
+            R = self._rigid_z()
+            lam, Z = self._eig(self._Kz, self._Mz, count)
+            r = min(R.shape[1], count)
+            if r:
+                Z[:, :r] = R[:, :r]
+                lam[:r] = 0.0
+                E = Z[:, r:]
+                E -= R[:, :r] @ (R[:, :r].T @ (self._Mz @ E))         # exactly M-orthogonal to them
+        full = self._T @ Z                                              # (3 n_n, n_f)
+        itf = Z[n_z - n_b:].reshape(self._n_interface, 6, -1) if n_b else np.zeros((0, 6, count))
+        self._set_basis(full, itf, np.sqrt(np.maximum(lam, 0.0)))
+
+    def _set_basis(self, full: np.ndarray, itf: np.ndarray, w: np.ndarray) -> None:
+        n_f = full.shape[1]
+        nodal = full.reshape(self.n_nodes, 3, n_f)
+        scale = np.ones(n_f)
+        for k in range(n_f):
+            a = np.abs(nodal[:, :, k]).ravel()
+            big = a.max()
+            if big > 0:
+                first = int(np.flatnonzero(a >= big * (1 - 1e-9))[0])
+                scale[k] = 1.0 / nodal[:, :, k].ravel()[first]
+        full = full * scale
+        itf = itf * scale
+        kinds = [self._kind(full[:, k]) for k in range(n_f)]
+        pairs = []
+        k = 0
+        while k < n_f - 1:                          # near-degenerate bending pairs turned to the y and z planes
+            a, b = k, k + 1
+            if (kinds[a][0] is CoordinateKind.BENDING and kinds[b][0] is CoordinateKind.BENDING and w[a] > 0
+                    and abs(w[b] - w[a]) <= PAIR_TOLERANCE * w[b]):
+                X = full[:, [a, b]]
+                Y = np.zeros_like(X)
+                Y[1::3] = X[1::3]
+                Mx = X.T @ (self.M @ X)
+                My = X.T @ (self.M @ Y)
+                mu, C = scipy_eigh(0.5 * (My + My.T), 0.5 * (Mx + Mx.T))
+                C = C[:, ::-1]                                          # most y-motion first
+                X2, I2 = X @ C, itf[:, :, [a, b]] @ C
+                for j, col in enumerate((a, b)):
+                    s = 1.0 / X2.reshape(self.n_nodes, 3, 2)[:, :, j].ravel()[
+                        int(np.argmax(np.abs(X2.reshape(self.n_nodes, 3, 2)[:, :, j]).ravel()))]
+                    full[:, col], itf[:, :, col] = X2[:, j] * s, I2[:, :, j] * s
+                kinds[a] = (CoordinateKind.BENDING, "y")
+                kinds[b] = (CoordinateKind.BENDING, "z")
+                pairs.append((a, b))
+                k += 2
+                continue
+            k += 1
+        self.basis = full
+        self.interface_basis = itf
+        self.frequencies = w
+        self._pairs = pairs
+        self.coordinates = tuple(Coordinate(f"mode.{k + 1}", kd, d, k + 1) for k, (kd, d) in enumerate(kinds))
+        k_ff = full.T @ (self.K @ full)
+        self._k_ff = 0.5 * (k_ff + k_ff.T)
+
+    def _kind(self, phi: np.ndarray) -> tuple[CoordinateKind, str]:
+        """What a mode's motion shows (module docstring), from its mass-weighted components."""
+        u = phi.reshape(self.n_nodes, 3)
+        m = np.asarray(self.M.diagonal()[0::3])                         # positive nodal weights
+        share = (m[:, None] * u * u).sum(axis=0)
+        total = share.sum()
+        if total == 0:
+            return CoordinateKind.BENDING, "y"
+        yz = self.nodes[1:].T
+        r = np.hypot(yz[:, 0], yz[:, 1])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ut = np.where(r > 0, (-yz[:, 1] * u[:, 1] + yz[:, 0] * u[:, 2]) / r, 0.0)
+        # twist: tangential motion growing with the radius (a rigid turn of each section), not a lateral shift
+        tw = np.sum(m * r * ut) ** 2 / max(np.sum(m * r * r) * total, 1e-300)
+        if share[0] >= 0.5 * total:
+            return CoordinateKind.AXIAL, "x"
+        if tw >= 0.5:
+            return CoordinateKind.TORSION, "x"
+        return CoordinateKind.BENDING, "y" if share[1] >= share[2] else "z"
+
+    # ------------------------------------------------------------------ points in the mesh
+    def _tet_maps(self) -> None:
+        p, t = self.mesh.p, self.mesh.t
+        a = p[:, t[0]].T
+        A = np.stack([p[:, t[1]].T - a, p[:, t[2]].T - a, p[:, t[3]].T - a], axis=2)   # (n_t, 3, 3)
+        self._tet_a, self._tet_inv = a, np.linalg.inv(A)
+        self._size = float(np.max(p.max(axis=1) - p.min(axis=1)))
+
+    def _find(self, points: np.ndarray, *, strict: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """(element, inside) of body points (n, 3): the tetrahedron whose barycentric coordinates are least
+        negative; inside when that one contains the point (to 1e-9 of the body's size)."""
+        cells = np.empty(len(points), np.int64)
+        ok = np.empty(len(points), bool)
+        for i, x in enumerate(points):
+            lam = np.einsum("tij,tj->ti", self._tet_inv, x - self._tet_a)
+            lmin = np.minimum(lam.min(axis=1), 1.0 - lam.sum(axis=1))
+            c = int(np.argmax(lmin))
+            cells[i] = c
+            h = np.linalg.norm(np.linalg.inv(self._tet_inv[c]), axis=0).max()
+            ok[i] = lmin[c] >= -1e-9 * self._size / max(h, 1e-300)
+        return cells, ok
+
+    def _interface_of(self, points: np.ndarray) -> np.ndarray:
+        out = np.full(len(points), -1)
+        for k, itf in enumerate(self.spec.interfaces):
+            d = np.linalg.norm(points - np.asarray(itf.at, float), axis=1)
+            out[(d <= 1e-9 * self._size) & (out < 0)] = k
+        return out
+
+    def _fields(self, points) -> tuple[np.ndarray, np.ndarray]:
+        """(S (n, 3, n_f), Ψ (n, 3, n_f)) at body points."""
+        p = np.atleast_2d(np.asarray(points, float))
+        if p.ndim != 2 or p.shape[1] != 3:
+            raise ValueError(f"evaluate: expected points of shape (n_p, 3), got {p.shape}")
+        n_f = self.n_f
+        S, Psi = np.zeros((len(p), 3, n_f)), np.zeros((len(p), 3, n_f))
+        itf = self._interface_of(p)
+        for i in np.flatnonzero(itf >= 0):
+            S[i], Psi[i] = self.interface_basis[itf[i], :3], self.interface_basis[itf[i], 3:]
+        rest = np.flatnonzero(itf < 0)
+        if rest.size:
+            cells, ok = self._find(p[rest])
+            if not ok.all():
+                bad = p[rest[np.flatnonzero(~ok)[0]]]
+                raise ModelError(f"fe_solid: the point {bad.tolist()} m is not in the mesh (nor an interface point)")
+            X = self._sb.mapping.invF(p[rest].T[:, :, None], tind=cells)
+            nodal = self.basis.reshape(self.n_nodes, 3, n_f)
+            grad = np.zeros((len(rest), 3, 3, n_f))                     # ∂u_i/∂x_j
+            for k in range(self._sb.Nbfun):
+                f = self._sb.elem.gbasis(self._sb.mapping, X, k, tind=cells)[0]
+                val, g = f.value[:, 0], f.grad[:, :, 0]                  # (n,), (3, n)
+                U = nodal[self._sb.element_dofs[k, cells]]               # (n, 3, n_f)
+                S[rest] += val[:, None, None] * U
+                grad += U[:, :, None, :] * g.T[:, None, :, None]
+            Psi[rest, 0] = 0.5 * (grad[:, 2, 1] - grad[:, 1, 2])
+            Psi[rest, 1] = 0.5 * (grad[:, 0, 2] - grad[:, 2, 0])
+            Psi[rest, 2] = 0.5 * (grad[:, 1, 0] - grad[:, 0, 1])
+        return S, Psi
+
+    # ------------------------------------------------------------------ the shape-set interface
+    def evaluate(self, points) -> np.ndarray:
+        return self._fields(points)[0]
+
+    def rotations(self, points) -> np.ndarray:
+        return self._fields(points)[1]
+
+    def stiffness(self) -> np.ndarray:
+        return self._k_ff.copy()
+
+    def volume_rule(self) -> tuple[np.ndarray, np.ndarray]:
+        x = self._vb.global_coordinates().value                         # (3, n_e, n_q)
+        return x.reshape(3, -1).T.copy(), np.asarray(self._vb.dx, float).ravel().copy()
+
+    def mass_rule(self, density: float):
+        """(Gauss points, ρ |det J| w, S = N Φ there): the consistent-mass invariants, exactly."""
+        pts, wts = self.volume_rule()
+        S = np.empty((len(wts), 3, self.n_f))
+        for f in range(self.n_f):
+            v = self._vb.interpolate(self.basis[:, f]).value             # (3, n_e, n_q)
+            S[:, :, f] = v.reshape(3, -1).T
+        return pts, wts * float(density), S
+
+    def contains(self, points, *, rtol: float = 1e-9) -> np.ndarray:
+        p = np.atleast_2d(np.asarray(points, float))
+        return self._find(p)[1] | (self._interface_of(p) >= 0)
+
+    @property
+    def rigid_coordinates(self) -> tuple[str, ...]:
+        top = float(self.frequencies.max(initial=0.0))
+        return tuple(n for n, w in zip(self.names, self.frequencies) if w <= 1e-6 * top)
+
+    def pairs(self, kind: CoordinateKind = CoordinateKind.BENDING) -> list[tuple[int, int]]:
+        return list(self._pairs) if kind is CoordinateKind.BENDING else []
+
+    def supports(self) -> list[tuple[np.ndarray, str]]:
+        out = []
+        for s in self.spec.supports:
+            kind = "clamped" if set(s.directions) == set(SOLID_DIRECTIONS) else "pinned"
+            out.append((np.asarray(s.at, float), kind))
+        return out
+
+    def surface(self):
+        """(vertices (n, 3), faces (m, 3), normals (n, 3), S (n, 3, n_f)) of the mesh's boundary facets, each
+        facet with its own three vertices (flat shading) and outward normal."""
+        mesh = self.mesh
+        bf = mesh.boundary_facets()
+        f = mesh.facets[:, bf]
+        inner = mesh.p[:, mesh.t[:, mesh.f2t[0, bf]]].mean(axis=1)       # (3, m)
+        a, b, c = (mesh.p[:, f[k]] for k in range(3))
+        n = np.cross(b - a, c - a, axis=0)
+        flip = np.einsum("ij,ij->j", n, (a + b + c) / 3.0 - inner) < 0
+        f[[1, 2]] = np.where(flip, f[[2, 1]], f[[1, 2]])
+        n[:, flip] *= -1.0
+        n /= np.linalg.norm(n, axis=0)
+        ids = f.T.ravel()
+        verts = mesh.p[:, ids].T.copy()
+        normals = np.repeat(n.T, 3, axis=0)
+        faces = np.arange(len(ids), dtype=np.int64).reshape(-1, 3)
+        S = self.basis.reshape(self.n_nodes, 3, self.n_f)[ids]
+        return verts, faces, normals, S
+
+
+def scipy_eigh(a, b):
+    import scipy.linalg
+    return scipy.linalg.eigh(a, b)
+
+
+SHAPES.register("fe_solid")(SolidShapeSet)
