@@ -303,11 +303,11 @@ class BodyChecks(Checker):
         nodes = fe.node_positions(skm, element)
         surf_idx = fe.surface_nodes(skm, element)
         surf = nodes[:, surf_idx]
-        supports = self.solid_regions(q + ("supports",), b.get("supports", ABSENT), nodes, "support", True)
+        supports = self.solid_regions(q + ("supports",), b.get("supports", ABSENT), surf, "surface", True)
         red = self.solid_reduction(q + ("reduction",), b.get("reduction", ABSENT), surf) if "reduction" in b else None
         if supports is None or red is None:
             return None
-        held = [fe.within(nodes, s.at, s.radius) for s in supports]
+        held = [surf_idx[fe.within(surf, s.at, s.radius)] for s in supports]
         for k, itf in enumerate(red["interfaces"]):
             tied = fe.within(surf, itf.at, itf.radius)
             if fe.tie_rank(surf[:, tied], itf.at) < 6:

@@ -302,8 +302,8 @@ class SolidMesh:
 
 @dataclass(frozen=True)
 class SolidRegion:
-    """The mesh nodes within ``radius`` (m) of the point ``at`` (m, body axes): held in ``directions`` (a
-    support) or tied to the body point ``at`` (an interface)."""
+    """The nodes of the mesh's surface within ``radius`` (m) of the point ``at`` (m, body axes): held in
+    ``directions`` (a support) or tied rigidly to the body point ``at`` (an interface)."""
     at: tuple[float, float, float]
     radius: float
     directions: tuple[str, ...] = SOLID_DIRECTIONS
@@ -312,8 +312,8 @@ class SolidRegion:
 @dataclass(frozen=True)
 class FESolid:
     """Solid finite-element shapes: linear or quadratic tetrahedra on ``mesh``, nodes held by ``supports``,
-    reduced by ``method`` to ``modes`` coordinates (Craig-Bampton adds six per ``interfaces`` point, less
-    those its supports hold); see ``flexmb.shapes.solid``."""
+    reduced by ``method`` to ``modes`` coordinates (Craig-Bampton adds six per ``interfaces`` point); see
+    ``flexmb.shapes.solid``."""
     mesh: SolidMesh
     element: str = "quadratic"
     supports: tuple[SolidRegion, ...] = ()

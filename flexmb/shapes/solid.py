@@ -1,8 +1,9 @@
 """``fe_solid``: shape functions of a 3-D solid from tetrahedral finite elements, reduced to a few coordinates.
 
 The model. Linear or quadratic tetrahedra (``flexmb.shapes.fe_solid``: isotropic elasticity, the consistent
-mass matrix), three displacement degrees of freedom per node in body axes. Supports hold the nodes within their
-radius in the directions they name (u = 0 there). An interface is a body point P tied rigidly to the surface nodes
+mass matrix), three displacement degrees of freedom per node in body axes. Supports hold the surface nodes within
+their radius in the directions they name (u = 0 there: a sphere about the centre of an end face catches that
+face, not the nodes inside the body behind it). An interface is a body point P tied rigidly to the surface nodes
 within its radius (a rigid coupling, as an RBE2 element or Abaqus' kinematic coupling): each tied node moves as
 u_i = u_P + θ_P × (x_i − P), so the interface has six degrees of freedom (u_P, θ_P), and the joint, force
 element or output at P sees exactly the motion of the patch it is tied to. The full model's degrees of freedom
@@ -60,25 +61,83 @@ class SolidShapeSet(ShapeSet):
     """
 
     def __init__(self, spec: FESolid, geometry, material):
-        import skfem
         self.spec = spec
         self.material = material
         E, G, rho = float(material.youngs_modulus), float(material.shear_modulus), float(material.density)
         if not G > 0:
             raise ModelError("material.poisson_ratio (or shear_modulus): a solid needs its Poisson ratio, got none")
-        nu = E / (2.0 * G) - 1.0
+        self._E, self._nu, self._rho = E, E / (2.0 * G) - 1.0, rho
         self.mesh = build_mesh(spec.mesh)
-        self.K, self.M, self._vb = assemble(self.mesh, youngs_modulus=E, poisson_ratio=nu, density=rho,
-                                            element=spec.element)
-        el = skfem.ElementTetP2() if spec.element == "quadratic" else skfem.ElementTetP1()
-        self._sb = skfem.Basis(self.mesh, el)                          # point evaluation only
         self.nodes = node_positions(self.mesh, spec.element)
         self.n_nodes = self.nodes.shape[1]
-        if self._sb.N != self.n_nodes:                                   # pragma: no cover - a scikit-fem change
+        self._tet_maps()
+        self.cache_file = cache_path(self._cache_key())
+        self.from_cache = self._load()
+        if not self.from_cache:
+            self._build()
+            self._save()
+
+    def _build(self) -> None:
+        self.K, self.M, self._vb = assemble(self.mesh, youngs_modulus=self._E, poisson_ratio=self._nu,
+                                            density=self._rho, element=self.spec.element)
+        if self.K.shape[0] != 3 * self.n_nodes:                       # pragma: no cover - a scikit-fem change
             raise ModelError("fe_solid: the element's node numbering is not the expected one")
         self._transformation()
         self._reduce()
-        self._tet_maps()
+        pts, wts = self._vb.global_coordinates().value.reshape(3, -1).T, np.asarray(self._vb.dx, float).ravel()
+        S = np.empty((len(wts), 3, self.n_f))
+        for f in range(self.n_f):
+            S[:, :, f] = self._vb.interpolate(self.basis[:, f]).value.reshape(3, -1).T
+        self._rule = (np.ascontiguousarray(pts), wts, S)
+
+    # ------------------------------------------------------------------ the cache of the reduced body
+    CACHE_FIELDS = ("basis", "interface_basis", "frequencies", "pairs", "kinds", "k_ff", "rule_points",
+                    "rule_weights", "rule_S")
+
+    def _cache_key(self) -> str:
+        """SHA-256 of everything the reduced body depends on: the description (mesh file by its digest), the
+        material and the source of the modules that compute it (a change of the code is a new key)."""
+        import hashlib
+        import inspect
+        from . import fe_solid
+        h = hashlib.sha256()
+        h.update(repr((self.spec, self._E, self._nu, self._rho)).encode())
+        for mod in (fe_solid, inspect.getmodule(SolidShapeSet)):
+            h.update(inspect.getsource(mod).encode())
+        return h.hexdigest()
+
+    def _load(self) -> bool:
+        if self.cache_file is None or not self.cache_file.is_file():
+            return False
+        try:
+            with np.load(self.cache_file, allow_pickle=False) as z:
+                d = {k: z[k] for k in self.CACHE_FIELDS}
+        except Exception:                           # noqa: BLE001 - a damaged cache is rebuilt
+            return False
+        self.basis, self.interface_basis, self.frequencies = d["basis"], d["interface_basis"], d["frequencies"]
+        self._pairs = [tuple(int(i) for i in p) for p in d["pairs"]]
+        self._k_ff = d["k_ff"]
+        self._rule = (d["rule_points"], d["rule_weights"], d["rule_S"])
+        self.coordinates = tuple(Coordinate(f"mode.{k + 1}", CoordinateKind(kd.split(":")[0]), kd.split(":")[1],
+                                            k + 1) for k, kd in enumerate(d["kinds"].tolist()))
+        return len(self.coordinates) == len(self.spec.names())
+
+    def _save(self) -> None:
+        if self.cache_file is None:
+            return
+        import os
+        import tempfile
+        try:
+            self.cache_file.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=self.cache_file.parent, suffix=".npz.part")
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, basis=self.basis, interface_basis=self.interface_basis, frequencies=self.frequencies,
+                         pairs=np.array(self._pairs, int).reshape(-1, 2), k_ff=self._k_ff,
+                         kinds=np.array([f"{c.kind.value}:{c.direction}" for c in self.coordinates]),
+                         rule_points=self._rule[0], rule_weights=self._rule[1], rule_S=self._rule[2])
+            os.replace(tmp, self.cache_file)
+        except OSError:                              # a read-only home: no cache, no failure
+            pass
 
     # ------------------------------------------------------------------ supports and rigid ties
     def _transformation(self) -> None:
@@ -86,12 +145,12 @@ class SolidShapeSet(ShapeSet):
         import scipy.sparse as sp
         n = 3 * self.n_nodes
         held = np.zeros(n, bool)
+        surf = surface_nodes(self.mesh, self.spec.element)
         for s in self.spec.supports:
-            ids = within(self.nodes, s.at, s.radius)
+            ids = surf[within(self.nodes[:, surf], s.at, s.radius)]
             for d in s.directions:
                 held[3 * ids + SOLID_DIRECTIONS.index(d)] = True
         slave = np.zeros(n, bool)
-        surf = surface_nodes(self.mesh, self.spec.element)
         ties = []
         for k, itf in enumerate(self.spec.interfaces):
             ids = surf[within(self.nodes[:, surf], itf.at, itf.radius)]
@@ -168,7 +227,10 @@ class SolidShapeSet(ShapeSet):
             return lam, V
         scale = float(np.mean(K.diagonal()) / np.mean(M.diagonal()))
         sigma = -1e-6 * scale                                           # K − σM definite even with rigid modes
-        lam, V = sla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", tol=1e-12)
+        lu = sla.splu((K - sigma * M).tocsc())
+        op = sla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
+        lam, V = sla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", OPinv=op, ncv=min(n, max(2 * k + 1, k + 16)),
+                           tol=1e-11)
         order = np.argsort(lam)
         return lam[order], V[:, order]
 
@@ -314,6 +376,25 @@ class SolidShapeSet(ShapeSet):
             out[(d <= 1e-9 * self._size) & (out < 0)] = k
         return out
 
+    def _element_functions(self, cells: np.ndarray, points: np.ndarray):
+        """(dofs (n, n_k), values (n, n_k), gradients (n, n_k, 3)) of the elements' nodal functions at points
+        (n, 3) in cells: linear λ_i, or quadratic λ_i (2λ_i − 1) at the vertices and 4 λ_i λ_j at the edges
+        (scikit-fem's local order (0,1), (1,2), (0,2), (0,3), (1,3), (2,3); its scalar numbering: vertices, then
+        the mesh's edges)."""
+        inv = self._tet_inv[cells]                                      # (n, 3, 3)
+        l123 = np.einsum("nij,nj->ni", inv, points - self._tet_a[cells])
+        lam = np.concatenate([1.0 - l123.sum(axis=1, keepdims=True), l123], axis=1)       # (n, 4)
+        glam = np.concatenate([-inv.sum(axis=1, keepdims=True), inv], axis=1)             # (n, 4, 3)
+        t = self.mesh.t[:, cells].T
+        if self.spec.element == "linear":
+            return t, lam, glam
+        E = ((0, 1), (1, 2), (0, 2), (0, 3), (1, 3), (2, 3))
+        vals = [lam[:, i] * (2 * lam[:, i] - 1) for i in range(4)] + [4 * lam[:, i] * lam[:, j] for i, j in E]
+        grads = [(4 * lam[:, i] - 1)[:, None] * glam[:, i] for i in range(4)]
+        grads += [4 * (lam[:, i, None] * glam[:, j] + lam[:, j, None] * glam[:, i]) for i, j in E]
+        dofs = np.concatenate([t, self.mesh.p.shape[1] + self.mesh.t2e[:, cells].T], axis=1)
+        return dofs, np.stack(vals, axis=1), np.stack(grads, axis=1)
+
     def _fields(self, points) -> tuple[np.ndarray, np.ndarray]:
         """(S (n, 3, n_f), Ψ (n, 3, n_f)) at body points."""
         p = np.atleast_2d(np.asarray(points, float))
@@ -330,18 +411,13 @@ class SolidShapeSet(ShapeSet):
             if not ok.all():
                 bad = p[rest[np.flatnonzero(~ok)[0]]]
                 raise ModelError(f"fe_solid: the point {bad.tolist()} m is not in the mesh (nor an interface point)")
-            X = self._sb.mapping.invF(p[rest].T[:, :, None], tind=cells)
-            nodal = self.basis.reshape(self.n_nodes, 3, n_f)
-            grad = np.zeros((len(rest), 3, 3, n_f))                     # ∂u_i/∂x_j
-            for k in range(self._sb.Nbfun):
-                f = self._sb.elem.gbasis(self._sb.mapping, X, k, tind=cells)[0]
-                val, g = f.value[:, 0], f.grad[:, :, 0]                  # (n,), (3, n)
-                U = nodal[self._sb.element_dofs[k, cells]]               # (n, 3, n_f)
-                S[rest] += val[:, None, None] * U
-                grad += U[:, :, None, :] * g.T[:, None, :, None]
-            Psi[rest, 0] = 0.5 * (grad[:, 2, 1] - grad[:, 1, 2])
-            Psi[rest, 1] = 0.5 * (grad[:, 0, 2] - grad[:, 2, 0])
-            Psi[rest, 2] = 0.5 * (grad[:, 1, 0] - grad[:, 0, 1])
+            dofs, val, grad = self._element_functions(cells, p[rest])
+            U = self.basis.reshape(self.n_nodes, 3, n_f)[dofs]              # (n, n_k, 3, n_f)
+            S[rest] = np.einsum("nk,nkif->nif", val, U)
+            Gu = np.einsum("nkj,nkif->nijf", grad, U)                        # ∂u_i/∂x_j
+            Psi[rest, 0] = 0.5 * (Gu[:, 2, 1] - Gu[:, 1, 2])
+            Psi[rest, 1] = 0.5 * (Gu[:, 0, 2] - Gu[:, 2, 0])
+            Psi[rest, 2] = 0.5 * (Gu[:, 1, 0] - Gu[:, 0, 1])
         return S, Psi
 
     # ------------------------------------------------------------------ the shape-set interface
@@ -355,17 +431,12 @@ class SolidShapeSet(ShapeSet):
         return self._k_ff.copy()
 
     def volume_rule(self) -> tuple[np.ndarray, np.ndarray]:
-        x = self._vb.global_coordinates().value                         # (3, n_e, n_q)
-        return x.reshape(3, -1).T.copy(), np.asarray(self._vb.dx, float).ravel().copy()
+        """The elements' Gauss points and |det J| w (the vector basis' rule)."""
+        return self._rule[0].copy(), self._rule[1].copy()
 
     def mass_rule(self, density: float):
         """(Gauss points, ρ |det J| w, S = N Φ there): the consistent-mass invariants, exactly."""
-        pts, wts = self.volume_rule()
-        S = np.empty((len(wts), 3, self.n_f))
-        for f in range(self.n_f):
-            v = self._vb.interpolate(self.basis[:, f]).value             # (3, n_e, n_q)
-            S[:, :, f] = v.reshape(3, -1).T
-        return pts, wts * float(density), S
+        return self._rule[0].copy(), self._rule[1] * float(density), self._rule[2].copy()
 
     def contains(self, points, *, rtol: float = 1e-9) -> np.ndarray:
         p = np.atleast_2d(np.asarray(points, float))
@@ -405,6 +476,20 @@ class SolidShapeSet(ShapeSet):
         faces = np.arange(len(ids), dtype=np.int64).reshape(-1, 3)
         S = self.basis.reshape(self.n_nodes, 3, self.n_f)[ids]
         return verts, faces, normals, S
+
+
+def cache_path(key: str):
+    """Where the reduced body of this key is kept: ``$FLEXMB_CACHE`` (``off``: nowhere) or the user's cache
+    directory (``$XDG_CACHE_HOME`` or ``~/.cache``)/flexmb/fe_solid."""
+    import os
+    from pathlib import Path
+    root = os.environ.get("FLEXMB_CACHE")
+    if root is not None and root.strip().lower() in ("off", "0", "none", ""):
+        return None
+    if root is None:
+        root = os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+                            "flexmb")
+    return Path(root) / "fe_solid" / f"{key}.npz"
 
 
 def scipy_eigh(a, b):
