@@ -133,7 +133,8 @@ class Linearizer:
                 self._q[iq] = q0
         self.names = tuple(n for b in self.flex for n in b.names)
         self.n = model.n_f
-        pairs = [(b.qf.start + i, b.qf.start + j) for b in self.flex for i, j in b.shapes.pairs()]
+        self.spinning = self._spinning_bodies()
+        pairs = [(b.qf.start + i, b.qf.start + j) for b in self.spinning for i, j in b.shapes.pairs()]
         self._pairs = np.array(pairs, int).reshape(-1, 2)
         self._Jg = np.zeros((self.n, self.n))
         self._Jg[self._pairs[:, 1], self._pairs[:, 0]], self._Jg[self._pairs[:, 0], self._pairs[:, 1]] = 1.0, -1.0
@@ -313,8 +314,20 @@ class Linearizer:
     def _bending(self):
         """Global indices of the bending coordinates."""
         from .shapes import CoordinateKind
-        return {b.qf.start + i for b in self.flex for i, c in enumerate(b.shapes.coordinates)
+        return {b.qf.start + i for b in self.spinning for i, c in enumerate(b.shapes.coordinates)
                 if c.kind is CoordinateKind.BENDING}
+
+    def _spinning_bodies(self) -> list:
+        """The flexible bodies the swept joint turns (their frame's angular velocity at unit joint speed is not
+        zero); the others (a housing, a bracket) already sit in the non-rotating frame: their coordinates are
+        left alone by the turn to it. All flexible bodies when no joint is swept."""
+        if self._iv is None:
+            return list(self.flex)
+        skel, pd = self.model.skeleton, self.data.pin
+        v = np.zeros(skel.nv)
+        v[self._iv] = 1.0
+        skel.kinematics(pd, self._q.copy(), v, np.zeros(skel.nv))
+        return [b for b in self.flex if np.linalg.norm(skel.frame_motion(pd, b.frame)[0][3:]) > 1e-9]
 
     def _axisymmetry(self, speeds=(0.0,), *, elements: bool = True) -> str:
         """'' if the linearised rotor is axisymmetric about its spin axis at these speeds: every bending

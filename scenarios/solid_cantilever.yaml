@@ -2,9 +2,10 @@
 # clamped at its root face (every node within 14.2 mm of the face's centre: the face, not the next layer of
 # nodes 25 mm in), hanging under its own weight and released from the undeformed shape; damped (20 % at the
 # first mode) so that it settles. Units SI.
-# Expect: the tip settles 1.05e-4 m below the root (the beam-theory value with shear, q L^4/(8 E I) +
-# q L^2/(2 k G A) = 8.6e-5 m..., is what the mesh approaches; this coarse mesh is stiffer: see
-# tests/test_solid.py for the refinement); first bending frequencies near 67 Hz (Euler-Bernoulli 67.0 Hz).
+# Expect: the tip settles 8.37e-5 m below the root, the static deflection of the 6 modes (the full FE model's
+# 8.366e-5 m to 2e-4); beam theory with shear, q L^4/(8 E I) + q L^2/(2 k G A), gives 8.57e-5 m: this coarse
+# mesh (2 x 2 across) and the clamped face's Poisson restraint are 2.3 % stiffer (tests/test_solid.py). First
+# bending pair 67.7 Hz (Euler-Bernoulli 67.0 Hz), exactly degenerate (the mesh is symmetric under y <-> z).
 name: solid_cantilever
 description: a solid steel bar clamped at one end, sagging under its weight (quadratic tetrahedra)
 bodies:

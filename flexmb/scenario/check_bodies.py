@@ -17,7 +17,7 @@ BEAM_MODES_KEYS = ("boundary", "axial", "bending", "bending_directions", "rotary
 SECTION_KINDS = ("circle", "annulus", "rectangle", "general")
 GENERAL_KEYS = ("area", "second_moment", "second_moment_y", "second_moment_z", "polar_moment")
 BEAM_FE_KEYS = ("theory", "segments", "disks", "reduction", "supports", "shear_coefficient")
-FE_SOLID_KEYS = ("mesh", "element", "supports", "reduction")
+FE_SOLID_KEYS = ("mesh", "element", "supports", "reduction", "geometric_stiffening")
 SHAPE_KINDS = ("beam_modes", "beam_fe", "fe_solid")
 OWN_GEOMETRY = {"beam_fe": "its segments give the length and the sections", "fe_solid": "its mesh is the body"}
 
@@ -58,6 +58,10 @@ class BodyChecks(Checker):
             if formulation == "classical" and isinstance(shapes, (BeamFE, FESolid)):
                 self.err(p + ("formulation",), "the classical formulation (eq. 5) is built on analytic beam "
                          f"modes; expected formulation: multibody with shapes.{shapes.type_name}, got classical")
+                return None
+            if isinstance(shapes, FESolid) and masses:
+                self.err(p + ("point_masses",), "not built for shapes.fe_solid (its prestress has no share of them): "
+                         "expected the mass in the mesh, or a rigid body on an interface", key=True)
                 return None
             if isinstance(shapes, FESolid) and material is not None and not material.shear_modulus > 0:
                 self.err(p + ("material",), "a solid's elasticity needs its Poisson ratio: expected poisson_ratio "
@@ -286,6 +290,9 @@ class BodyChecks(Checker):
             return None
         element = self.choice(q + ("element",), b.get("element", ABSENT), ["linear", "quadratic"],
                               default="quadratic")
+        stiff = self.boolean(q + ("geometric_stiffening",), b.get("geometric_stiffening", ABSENT), default=None)
+        if "geometric_stiffening" in b and stiff is None:
+            return None
         mesh = self.solid_mesh(q + ("mesh",), b["mesh"]) if "mesh" in b else None
         if mesh is None or element is None:
             return None
@@ -320,7 +327,11 @@ class BodyChecks(Checker):
                     self.err(q + ("reduction", "interfaces", k), f"ties nodes that supports[{j}] holds; expected an "
                              "interface apart from the supports")
                     return None
-        spec = FESolid(mesh, element, supports=supports, **red)
+        if stiff and not supports:
+            self.err(q + ("geometric_stiffening",), "expected supports that hold the body (the stress of its reference "
+                     "acceleration needs a held body), got none; add supports or set geometric_stiffening: false")
+            return None
+        spec = FESolid(mesh, element, supports=supports, geometric_stiffening=stiff, **red)
         if not spec.names():
             self.err(q + ("reduction", "modes"), "expected at least one coordinate (modes > 0 or an interface), got none")
             return None

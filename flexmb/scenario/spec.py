@@ -320,8 +320,8 @@ class FESolid:
     method: Reduction = Reduction.MODES
     modes: int = 8
     interfaces: tuple[SolidRegion, ...] = ()
+    geometric_stiffening: bool | None = None    # the prestress of the reference acceleration: None = where held
     type_name = "fe_solid"
-    geometric_stiffening = False    # no second-order field
     rotary_inertia = RotaryInertia.CONSISTENT   # the solid's own inertia, whole
 
     @property

@@ -3,8 +3,11 @@ checks, the nodes of linear and quadratic elements, and the elasticity and mass 
 scikit-fem); the ``fe_solid`` shape set (``flexmb.shapes.solid``) is built on them.
 
 Meshes run along the body's x axis from 0 to the length, the section centred on it (as beams do):
-- ``box_mesh(size, cells)``: a tensor grid of ``cells`` = (n_x, n_y, n_z) bricks, each split into tetrahedra
-  (scikit-fem's ``MeshTet.init_tensor``);
+- ``box_mesh(size, cells)``: a tensor grid of ``cells`` = (n_x, n_y, n_z) bricks, each split into six tetrahedra
+  about a diagonal (Kuhn's subdivision), the diagonal mirrored across the box's mid-planes, so that the mesh has
+  the box's own mirror symmetries (and, for a square section, the y ↔ z swap): a symmetric body gets exactly
+  symmetric modes (its two bending planes exactly degenerate, no spurious coupling between them or between a
+  lateral load and the bending stiffness) — a grid with one diagonal direction everywhere breaks these at O(h);
 - ``cylinder_mesh(length, diameter, cells_along, cells_across)``: a square grid of the section mapped onto the
   disk by the elliptical grid mapping (Fong 2014: (u, v) ↦ (u √(1 − v²/2), v √(1 − u²/2)), which keeps every
   cell convex and the boundary nodes on the circle), swept along x; the faceted boundary lies inside the circle,
@@ -42,8 +45,41 @@ def box_mesh(size, cells):
     nx, ny, nz = (int(c) for c in cells)
     if min(L, w, h) <= 0 or min(nx, ny, nz) < 1:
         raise ModelError(f"box mesh: expected positive sizes and at least one cell each way, got {size}, {cells}")
-    return skfem.MeshTet.init_tensor(np.linspace(0, L, nx + 1), np.linspace(-w / 2, w / 2, ny + 1),
-                                     np.linspace(-h / 2, h / 2, nz + 1))
+    return symmetric_tensor_mesh(np.linspace(0, L, nx + 1), np.linspace(-w / 2, w / 2, ny + 1),
+                                 np.linspace(-h / 2, h / 2, nz + 1))
+
+
+def symmetric_tensor_mesh(xs, ys, zs):
+    """Tetrahedra of the tensor grid xs × ys × zs: each brick split into six about the diagonal from its corner
+    nearest the grid's centre to the opposite one (Kuhn's subdivision, mirrored across the mid-planes: neighbouring
+    bricks share their faces' diagonals, so the mesh is conforming, and it is symmetric under the grid's mirror
+    symmetries)."""
+    import itertools
+    skfem = _skfem()
+    xs, ys, zs = (np.asarray(a, float) for a in (xs, ys, zs))
+    n = (len(xs), len(ys), len(zs))
+    X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
+    p = np.vstack([X.ravel(), Y.ravel(), Z.ravel()])
+    idx = np.arange(p.shape[1]).reshape(n)
+    cells = np.array(list(itertools.product(*(range(k - 1) for k in n))))          # (n_c, 3) brick indices
+    # per axis, the brick's corner the diagonal starts from: its low side below the mid-plane, its high side above
+    flip = cells >= (np.array(n) - 1) / 2.0                                        # (n_c, 3)
+    start = cells + flip
+    step = np.where(flip, -1, 1)
+    tets = []
+    for perm in itertools.permutations(range(3)):
+        corner = start.copy()
+        verts = [idx[tuple(corner.T)]]
+        for axis in perm:
+            corner = corner.copy()
+            corner[:, axis] += step[:, axis]
+            verts.append(idx[tuple(corner.T)])
+        tets.append(np.stack(verts))
+    t = np.concatenate(tets, axis=1)
+    used = np.unique(t)
+    if used.size != p.shape[1]:                                                    # pragma: no cover
+        raise ModelError("box mesh: internal error (unused nodes)")
+    return skfem.MeshTet(p, t)
 
 
 def cylinder_mesh(length: float, diameter: float, cells_along: int, cells_across: int):
@@ -55,10 +91,16 @@ def cylinder_mesh(length: float, diameter: float, cells_along: int, cells_across
         raise ModelError(f"cylinder mesh: expected a positive length and diameter and at least one cell each way, "
                          f"got {length}, {diameter}, {cells_along}, {cells_across}")
     s = np.linspace(-1.0, 1.0, int(cells_across) + 1)
-    m = skfem.MeshTet.init_tensor(np.linspace(0, L, int(cells_along) + 1), s, s)
+    m = symmetric_tensor_mesh(np.linspace(0, L, int(cells_along) + 1), s, s)
     x, u, v = m.p
     p = np.vstack([x, r * u * np.sqrt(1 - 0.5 * v * v), r * v * np.sqrt(1 - 0.5 * u * u)])
     return skfem.MeshTet(p, m.t)
+
+
+def field_values(f) -> np.ndarray:
+    """The values of a scikit-fem field at the quadrature points (its ``value``: newer versions make the field
+    itself the array and warn on ``.value``)."""
+    return np.asarray(f) if isinstance(f, np.ndarray) else np.asarray(f.value)
 
 
 def read_mesh(path: str):
@@ -70,11 +112,17 @@ def read_mesh(path: str):
         import meshio
     except ImportError as exc:                      # pragma: no cover - a dependency of the package
         raise ModelError("mesh files need meshio (pip install meshio)") from exc
+    import contextlib
+    import io
+    said = io.StringIO()
     try:
-        m = meshio.read(path)
-    except Exception as exc:                        # noqa: BLE001 - meshio raises many kinds
-        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ModelError(f"cannot read the mesh file {path}: {why}") from None
+        with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):
+            m = meshio.read(path)
+    except (Exception, SystemExit) as exc:          # noqa: BLE001 - meshio raises many kinds, and exits for some
+        own = "" if isinstance(exc, SystemExit) else str(exc).strip()
+        printed = said.getvalue().strip().splitlines()
+        why = own.splitlines()[0] if own else (printed[-1] if printed else type(exc).__name__)
+        raise ModelError(f"cannot read the mesh file {path}: {why.removeprefix('Error: ')}") from None
     tets = [c.data[:, :4] for c in m.cells if c.type in ("tetra", "tetra10")]
     if not tets or not sum(len(t) for t in tets):
         kinds = ", ".join(sorted({c.type for c in m.cells})) or "no cells"
@@ -238,7 +286,7 @@ def assemble(mesh, *, youngs_modulus: float, poisson_ratio: float, density: floa
     sb = skfem.Basis(mesh, el, quadrature=(ib.X, ib.W))
     n_k = sb.Nbfun
     G = np.stack([sb.basis[k][0].grad for k in range(n_k)])               # (n_k, 3, n_e, n_q)
-    N = np.stack([sb.basis[k][0].value for k in range(n_k)])              # (n_k, n_e, n_q)
+    N = np.stack([field_values(sb.basis[k][0]) for k in range(n_k)])      # (n_k, n_e, n_q)
     dx = sb.dx                                                            # (n_e, n_q)
     A = np.einsum("kaeq,lbeq,eq->ekalb", G, G, dx, optimize=True)         # (n_e, n_k, 3, n_k, 3)
     D = np.einsum("ekclc->ekl", A)

@@ -36,7 +36,7 @@ from ..errors import ModelError
 from ..scenario.spec import FESolid, Reduction, SOLID_DIRECTIONS
 from . import SHAPES
 from .base import Coordinate, CoordinateKind, ShapeSet
-from .fe_solid import (assemble, build_mesh, node_positions, surface_nodes, tie_rank, within)
+from .fe_solid import assemble, build_mesh, field_values, node_positions, surface_nodes, tie_rank, within
 
 PAIR_TOLERANCE = 2e-3
 """Relative frequency split below which two bending modes are taken as one pair of planes."""
@@ -83,16 +83,49 @@ class SolidShapeSet(ShapeSet):
         if self.K.shape[0] != 3 * self.n_nodes:                       # pragma: no cover - a scikit-fem change
             raise ModelError("fe_solid: the element's node numbering is not the expected one")
         self._transformation()
+        self._lu = self._held_z()
         self._reduce()
-        pts, wts = self._vb.global_coordinates().value.reshape(3, -1).T, np.asarray(self._vb.dx, float).ravel()
+        pts, wts = field_values(self._vb.global_coordinates()).reshape(3, -1).T, np.asarray(self._vb.dx, float).ravel()
         S = np.empty((len(wts), 3, self.n_f))
         for f in range(self.n_f):
-            S[:, :, f] = self._vb.interpolate(self.basis[:, f]).value.reshape(3, -1).T
+            S[:, :, f] = field_values(self._vb.interpolate(self.basis[:, f])).reshape(3, -1).T
         self._rule = (np.ascontiguousarray(pts), wts, S)
+        want = self.spec.geometric_stiffening
+        if want and self._lu is None:
+            raise ModelError("shapes.fe_solid.geometric_stiffening: expected supports that hold the body (the stress "
+                             "of its reference acceleration needs a held body), got a body free to move rigidly; "
+                             "add supports or set geometric_stiffening: false")
+        on = want is not False and self._lu is not None
+        self._gamma = self._prestress() if on else np.zeros((0, self.n_f, self.n_f))
+        del self._lu
+
+    def _prestress(self) -> np.ndarray:
+        """Γ[f] (15, n_f, n_f) of the reference-acceleration fields F_f (``flexmb.bodies.ffr.gamma_fields``): the
+        geometric stiffness of the stress that the inertial body force −ρ F_f causes in the held body,
+        Γ[f]_ab = ∫ σ_jk ∂_j u^a_c ∂_k u^b_c dV (module docstring). F_f is linear in x, so its consistent load is
+        exactly −M F_f(nodes); each is one solve with the factorized held stiffness."""
+        from ..bodies.ffr import gamma_fields
+        lam = self._E * self._nu / ((1 + self._nu) * (1 - 2 * self._nu))
+        mu = self._E / (2 * (1 + self._nu))
+        F = gamma_fields(self.nodes.T)                                 # (15, n_n, 3)
+        loads = -(self.M @ F.reshape(15, -1).T)                          # (3 n_n, 15)
+        U = self._T @ self._lu.solve(np.ascontiguousarray(self._T.T @ loads))
+        dx = np.asarray(self._vb.dx, float)
+        modal = np.stack([self._vb.interpolate(self.basis[:, a]).grad for a in range(self.n_f)], axis=-1)
+        out = np.empty((15, self.n_f, self.n_f))
+        for f in range(15):
+            g = self._vb.interpolate(U[:, f]).grad                       # (3 i, 3 j, n_e, n_q): ∂u_i/∂x_j
+            eps = 0.5 * (g + g.transpose(1, 0, 2, 3))
+            sig = 2 * mu * eps
+            tr = eps[0, 0] + eps[1, 1] + eps[2, 2]
+            for i in range(3):
+                sig[i, i] += lam * tr
+            out[f] = np.einsum("jkeq,cjeqa,ckeqb,eq->ab", sig, modal, modal, dx, optimize=True)
+        return 0.5 * (out + out.transpose(0, 2, 1))
 
     # ------------------------------------------------------------------ the cache of the reduced body
     CACHE_FIELDS = ("basis", "interface_basis", "frequencies", "pairs", "kinds", "k_ff", "rule_points",
-                    "rule_weights", "rule_S")
+                    "rule_weights", "rule_S", "gamma")
 
     def _cache_key(self) -> str:
         """SHA-256 of everything the reduced body depends on: the description (mesh file by its digest), the
@@ -118,6 +151,7 @@ class SolidShapeSet(ShapeSet):
         self._pairs = [tuple(int(i) for i in p) for p in d["pairs"]]
         self._k_ff = d["k_ff"]
         self._rule = (d["rule_points"], d["rule_weights"], d["rule_S"])
+        self._gamma = d["gamma"]
         self.coordinates = tuple(Coordinate(f"mode.{k + 1}", CoordinateKind(kd.split(":")[0]), kd.split(":")[1],
                                             k + 1) for k, kd in enumerate(d["kinds"].tolist()))
         return len(self.coordinates) == len(self.spec.names())
@@ -134,7 +168,8 @@ class SolidShapeSet(ShapeSet):
                 np.savez(fh, basis=self.basis, interface_basis=self.interface_basis, frequencies=self.frequencies,
                          pairs=np.array(self._pairs, int).reshape(-1, 2), k_ff=self._k_ff,
                          kinds=np.array([f"{c.kind.value}:{c.direction}" for c in self.coordinates]),
-                         rule_points=self._rule[0], rule_weights=self._rule[1], rule_S=self._rule[2])
+                         rule_points=self._rule[0], rule_weights=self._rule[1], rule_S=self._rule[2],
+                         gamma=self._gamma)
             os.replace(tmp, self.cache_file)
         except OSError:                              # a read-only home: no cache, no failure
             pass
@@ -215,8 +250,9 @@ class SolidShapeSet(ShapeSet):
         return Rz @ np.linalg.inv(np.linalg.cholesky(0.5 * (G + G.T))).T
 
     # ------------------------------------------------------------------ reduction
-    def _eig(self, K, M, k: int):
-        """The k lowest (λ, V) of K v = λ M v (sparse, symmetric), M-orthonormal."""
+    def _eig(self, K, M, k: int, lu=None):
+        """The k lowest (λ, V) of K v = λ M v (sparse, symmetric), M-orthonormal; ``lu`` a factorization of K
+        when K is regular (shift 0), else a small negative shift makes K − σM definite (rigid modes)."""
         import scipy.linalg
         import scipy.sparse.linalg as sla
         n = K.shape[0]
@@ -225,14 +261,23 @@ class SolidShapeSet(ShapeSet):
         if n <= 600 or k >= n - 1:
             lam, V = scipy.linalg.eigh(K.toarray(), M.toarray(), subset_by_index=(0, min(k, n) - 1))
             return lam, V
-        scale = float(np.mean(K.diagonal()) / np.mean(M.diagonal()))
-        sigma = -1e-6 * scale                                           # K − σM definite even with rigid modes
-        lu = sla.splu((K - sigma * M).tocsc())
+        sigma = 0.0
+        if lu is None:
+            sigma = -1e-6 * float(np.mean(K.diagonal()) / np.mean(M.diagonal()))
+            lu = sla.splu((K - sigma * M).tocsc())
         op = sla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
+        v0 = np.random.default_rng(0).standard_normal(n)              # seeded: the same modes every build
         lam, V = sla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", OPinv=op, ncv=min(n, max(2 * k + 1, k + 16)),
-                           tol=1e-11)
+                           tol=1e-11, v0=v0)
         order = np.argsort(lam)
         return lam[order], V[:, order]
+
+    def _held_z(self):
+        """A factorization of the held stiffness K_z when the supports hold every rigid motion, else None."""
+        import scipy.sparse.linalg as sla
+        if self._rigid_z().shape[1]:
+            return None
+        return sla.splu(self._Kz)
 
     def _reduce(self) -> None:
         import scipy.linalg
@@ -271,7 +316,7 @@ class SolidShapeSet(ShapeSet):
                 lam[:r] = 0.0
         else:
             R = self._rigid_z()
-            lam, Z = self._eig(self._Kz, self._Mz, count)
+            lam, Z = self._eig(self._Kz, self._Mz, count, lu=None if R.shape[1] else self._lu)
             r = min(R.shape[1], count)
             if r:
                 Z[:, :r] = R[:, :r]
@@ -441,6 +486,33 @@ class SolidShapeSet(ShapeSet):
     def contains(self, points, *, rtol: float = 1e-9) -> np.ndarray:
         p = np.atleast_2d(np.asarray(points, float))
         return self._find(p)[1] | (self._interface_of(p) >= 0)
+
+    @property
+    def has_second_order(self) -> bool:
+        """A held body carries the geometric stiffness of the stress its reference acceleration causes (spin
+        stiffening of a rotor's sections, the tension of a hanging or whirling bar) unless its description says
+        ``geometric_stiffening: false``; a body that no support holds has no static stress state to take it from
+        (module docstring)."""
+        return len(self._gamma) > 0
+
+    @property
+    def geometric_stiffening(self) -> bool:
+        return self.has_second_order
+
+    @property
+    def supports_geometric_stiffening(self) -> bool:
+        return self.has_second_order
+
+    def second_order_work(self, points, mass_weights, fields) -> np.ndarray:
+        """Γ of ``_prestress`` for the reference-acceleration fields at the mass rule's points."""
+        from ..bodies.ffr import gamma_fields
+        points = np.asarray(points, float)
+        n = len(self._rule[0])
+        if (points.shape != self._rule[0].shape or not np.array_equal(points, self._rule[0])
+                or not np.array_equal(np.asarray(fields), gamma_fields(points))):
+            raise ModelError("fe_solid: the prestress of a solid is known for its own reference-acceleration "
+                             f"fields over its {n} quadrature points only (point masses on a solid are not built)")
+        return self._gamma.copy()
 
     @property
     def rigid_coordinates(self) -> tuple[str, ...]:
