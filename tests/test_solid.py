@@ -466,6 +466,23 @@ def test_shaft_base_solid_runs_exactly_and_follows_the_beam():
     assert solid == pytest.approx(ref, rel=0.02)
 
 
+def test_rotor_on_bracket_claims():
+    """rotor_on_bracket.yaml's header: at rest the whirl pairs split into y and z modes, 79.6 / 86.6, 249.7 /
+    274.2, 665.5 / 716.5 rad/s, with the bracket's own mode at 599.7 rad/s between them (to 0.05 rad/s, the
+    digits printed); at 4000 rpm that mode alone does not whirl (the rotor's are backward or forward); the time
+    run propagates
+    exactly in the non-rotating frame (the bracket's coordinates left unturned)."""
+    sc = flexmb.load(REPO / "scenarios" / "rotor_on_bracket.yaml")
+    camp = flexmb.modes(sc, speeds=[0.0, 4000 * math.pi / 30], frame="inertial")
+    f0 = np.asarray(camp.frequencies[0][:7])
+    np.testing.assert_allclose(f0, [79.6, 86.6, 249.7, 274.2, 599.7, 665.5, 716.5], atol=0.05)
+    whirl, f1 = list(camp.whirl[1][:7]), np.asarray(camp.frequencies[1][:7])
+    still = [k for k, w in enumerate(whirl) if w not in ("backward", "forward")]
+    assert len(still) == 1 and abs(f1[still[0]] - 599.7) < 0.05, (whirl, f1)
+    res = flexmb.simulate(sc)
+    assert res.extra["method"] == "exact"
+
+
 # ---------------------------------------------------------------------------- bad input
 SOLID = """\
 name: bad

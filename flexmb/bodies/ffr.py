@@ -57,25 +57,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..rotations import cross, skew  # noqa: F401  (re-exported for the tests)
+from ..shapes.base import gamma_fields  # noqa: F401  (the fields of Γ; re-exported)
 
 # Levi-Civita pairs: (ω̃)_ij = -eps_ijk ω_k ; skew(e_k) as 3x3 matrices
 SKEW_BASIS = np.array([skew(e) for e in np.eye(3)])       # SKEW_BASIS[k] = ẽ_k
 _I3 = np.eye(3)
 _SYM_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
-
-
-def gamma_fields(u0: np.ndarray) -> np.ndarray:
-    """The 15 unit fields of the zeroth-order reference acceleration a0(ū0) = a + ᾱ × ū0 + ω̃² ū0,
-    per coefficient: e_i (for a_i), ẽ_k ū0 (for ᾱ_k), e_i ū0_j (for W_ij = (ω̃²)_ij, i-major);
-    shape (15, n_p, 3)."""
-    n = len(u0)
-    F = np.zeros((15, n, 3))
-    for i in range(3):
-        F[i, :, i] = 1.0
-        F[3 + i] = np.cross(np.eye(3)[i], u0)
-        for j in range(3):
-            F[6 + 3 * i + j, :, i] = u0[:, j]
-    return F
 
 
 @dataclass(frozen=True)

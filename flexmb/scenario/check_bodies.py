@@ -297,7 +297,7 @@ class BodyChecks(Checker):
         if mesh is None or element is None:
             return None
         from ..errors import ModelError
-        from ..shapes import fe_solid as fe
+        from .. import meshes as fe
         try:
             skm = fe.build_mesh(mesh)
             problem = fe.mesh_problem(skm)
@@ -396,7 +396,7 @@ class BodyChecks(Checker):
             self.err(p, f"expected a readable mesh file, got {value!r} ({exc.strerror}: {path})")
             return None
         from ..errors import ModelError
-        from ..shapes.fe_solid import build_mesh
+        from ..meshes import build_mesh
         spec = SolidMesh("file", file=path, digest=digest)
         try:
             mesh = build_mesh(spec)
@@ -410,7 +410,7 @@ class BodyChecks(Checker):
         value = self.listed(p, value, "{at, radius" + (", directions" if directions else "") + "} mappings")
         if not value:
             return None if value is None else ()
-        from ..shapes.fe_solid import nearest_distance, within
+        from ..meshes import nearest_distance, within
         out = []
         for i, item in enumerate(value):
             keys = ("at", "radius", "directions") if directions else ("at", "radius")

@@ -111,6 +111,20 @@ class ShapeSet:
         return sorted(out)
 
 
+def gamma_fields(u0: np.ndarray) -> np.ndarray:
+    """The 15 unit fields of the zeroth-order reference acceleration a0(ū0) = a + ᾱ × ū0 + ω̃² ū0,
+    per coefficient: e_i (for a_i), ẽ_k ū0 (for ᾱ_k), e_i ū0_j (for W_ij = (ω̃²)_ij, i-major);
+    shape (15, n_p, 3)."""
+    n = len(u0)
+    F = np.zeros((15, n, 3))
+    for i in range(3):
+        F[i, :, i] = 1.0
+        F[3 + i] = np.cross(np.eye(3)[i], u0)
+        for j in range(3):
+            F[6 + 3 * i + j, :, i] = u0[:, j]
+    return F
+
+
 def tilt_work(psi: np.ndarray, s: np.ndarray, mass_weights: np.ndarray, fields: np.ndarray) -> np.ndarray:
     """Γ[f] = ∫ρ F_f·𝒮 dV (n_fields, n_f, n_f) of the second-order displacement of points carried by small
     rotations: a point at arm s from the centre of the part that turns by ψ q (a beam's section, a rigid

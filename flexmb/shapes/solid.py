@@ -100,11 +100,11 @@ class SolidShapeSet(ShapeSet):
         del self._lu
 
     def _prestress(self) -> np.ndarray:
-        """Γ[f] (15, n_f, n_f) of the reference-acceleration fields F_f (``flexmb.bodies.ffr.gamma_fields``): the
+        """Γ[f] (15, n_f, n_f) of the reference-acceleration fields F_f (``flexmb.shapes.base.gamma_fields``): the
         geometric stiffness of the stress that the inertial body force −ρ F_f causes in the held body,
         Γ[f]_ab = ∫ σ_jk ∂_j u^a_c ∂_k u^b_c dV (module docstring). F_f is linear in x, so its consistent load is
         exactly −M F_f(nodes); each is one solve with the factorized held stiffness."""
-        from ..bodies.ffr import gamma_fields
+        from .base import gamma_fields
         lam = self._E * self._nu / ((1 + self._nu) * (1 - 2 * self._nu))
         mu = self._E / (2 * (1 + self._nu))
         F = gamma_fields(self.nodes.T)                                 # (15, n_n, 3)
@@ -132,10 +132,11 @@ class SolidShapeSet(ShapeSet):
         material and the source of the modules that compute it (a change of the code is a new key)."""
         import hashlib
         import inspect
-        from . import fe_solid
+        from .. import meshes
+        from . import base, fe_solid
         h = hashlib.sha256()
         h.update(repr((self.spec, self._E, self._nu, self._rho)).encode())
-        for mod in (fe_solid, inspect.getmodule(SolidShapeSet)):
+        for mod in (meshes, base, fe_solid, inspect.getmodule(SolidShapeSet)):
             h.update(inspect.getsource(mod).encode())
         return h.hexdigest()
 
@@ -505,7 +506,7 @@ class SolidShapeSet(ShapeSet):
 
     def second_order_work(self, points, mass_weights, fields) -> np.ndarray:
         """Γ of ``_prestress`` for the reference-acceleration fields at the mass rule's points."""
-        from ..bodies.ffr import gamma_fields
+        from .base import gamma_fields
         points = np.asarray(points, float)
         n = len(self._rule[0])
         if (points.shape != self._rule[0].shape or not np.array_equal(points, self._rule[0])
