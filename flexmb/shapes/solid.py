@@ -17,7 +17,9 @@ Reduction:
 Each coordinate is scaled to a largest nodal displacement component of 1 (positive). Near-degenerate pairs of
 bending modes (a round or square section's two planes, which the mesh splits by round-off or its own slight
 asymmetry) are turned within their pair to the combinations with the least and the most y-motion, so that they
-read as bending in y and in z; the reduced stiffness then has the small coupling of the split.
+read as bending in y and in z, the z member's sign set so that it is the y member turned by +90° about x (as for
+a beam's y.k and z.k: the non-rotating frame of a spinning body turns the pair that way); the reduced stiffness
+then has the small coupling of the split.
 
 The coordinates are ``mode.1`` … in order of frequency; each carries the kind and direction its motion shows
 (axial when x-motion dominates, torsion when the motion is tangential about the x axis, else bending in y or z),
@@ -265,7 +267,7 @@ class SolidShapeSet(ShapeSet):
         sigma = 0.0
         if lu is None:
             sigma = -1e-6 * float(np.mean(K.diagonal()) / np.mean(M.diagonal()))
-            lu = sla.splu((K - sigma * M).tocsc())
+            lu = factorize(K - sigma * M)
         op = sla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
         v0 = np.random.default_rng(0).standard_normal(n)              # seeded: the same modes every build
         lam, V = sla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", OPinv=op, ncv=min(n, max(2 * k + 1, k + 16)),
@@ -278,7 +280,7 @@ class SolidShapeSet(ShapeSet):
         import scipy.sparse.linalg as sla
         if self._rigid_z().shape[1]:
             return None
-        return sla.splu(self._Kz)
+        return factorize(self._Kz)
 
     def _reduce(self) -> None:
         import scipy.linalg
@@ -295,12 +297,12 @@ class SolidShapeSet(ShapeSet):
             B = np.arange(n_z - n_b, n_z)
             Kii, Kib = self._Kz[I][:, I].tocsc(), self._Kz[I][:, B]
             try:
-                lu = sla.splu(Kii)
+                lu = factorize(Kii)
             except RuntimeError:
                 raise ModelError("shapes.fe_solid: the interior is not held once the interfaces are fixed "
                                  "(Craig-Bampton needs K_II regular)") from None
             Psi = -lu.solve(Kib.toarray())
-            _, Phi = self._eig(Kii, self._Mz[I][:, I].tocsc(), spec.modes)
+            _, Phi = self._eig(Kii, self._Mz[I][:, I].tocsc(), spec.modes, lu=lu)
             Tcb = np.zeros((n_z, n_b + spec.modes))
             Tcb[np.ix_(I, np.arange(n_b))] = Psi
             Tcb[np.ix_(B, np.arange(n_b))] = np.eye(n_b)
@@ -328,16 +330,18 @@ class SolidShapeSet(ShapeSet):
         itf = Z[n_z - n_b:].reshape(self._n_interface, 6, -1) if n_b else np.zeros((0, 6, count))
         self._set_basis(full, itf, np.sqrt(np.maximum(lam, 0.0)))
 
+    @staticmethod
+    def _sign_scale(X: np.ndarray) -> float:
+        """1 / (the mode's leading component): its largest nodal component, the first in node order among those
+        within 1e-4 of the largest (a symmetric body's mode has several equal extremes; round-off must not pick
+        another from build to build)."""
+        a = np.abs(X)
+        big = a.max()
+        return 1.0 / X[int(np.flatnonzero(a >= big * (1 - 1e-4))[0])] if big > 0 else 1.0
+
     def _set_basis(self, full: np.ndarray, itf: np.ndarray, w: np.ndarray) -> None:
         n_f = full.shape[1]
-        nodal = full.reshape(self.n_nodes, 3, n_f)
-        scale = np.ones(n_f)
-        for k in range(n_f):
-            a = np.abs(nodal[:, :, k]).ravel()
-            big = a.max()
-            if big > 0:
-                first = int(np.flatnonzero(a >= big * (1 - 1e-9))[0])
-                scale[k] = 1.0 / nodal[:, :, k].ravel()[first]
+        scale = np.array([self._sign_scale(full[:, k]) for k in range(n_f)])
         full = full * scale
         itf = itf * scale
         kinds = [self._kind(full[:, k]) for k in range(n_f)]
@@ -356,9 +360,14 @@ class SolidShapeSet(ShapeSet):
                 C = C[:, ::-1]                                          # most y-motion first
                 X2, I2 = X @ C, itf[:, :, [a, b]] @ C
                 for j, col in enumerate((a, b)):
-                    s = 1.0 / X2.reshape(self.n_nodes, 3, 2)[:, :, j].ravel()[
-                        int(np.argmax(np.abs(X2.reshape(self.n_nodes, 3, 2)[:, :, j]).ravel()))]
-                    full[:, col], itf[:, :, col] = X2[:, j] * s, I2[:, :, j] * s
+                    sc = self._sign_scale(X2[:, j])
+                    full[:, col], itf[:, :, col] = X2[:, j] * sc, I2[:, :, j] * sc
+                # the z member turned from the y one by +90° about x (as a beam's z.k from its y.k), so that the
+                # pair's Coriolis coupling ∫ρ S_y · (e_x × S_z) is negative, as for φ e_y and φ e_z
+                turned = np.zeros(len(full))
+                turned[1::3], turned[2::3] = -full[2::3, b], full[1::3, b]          # e_x × u
+                if full[:, a] @ (self.M @ turned) > 0:
+                    full[:, b], itf[:, :, b] = -full[:, b], -itf[:, :, b]
                 kinds[a] = (CoordinateKind.BENDING, "y")
                 kinds[b] = (CoordinateKind.BENDING, "z")
                 pairs.append((a, b))
@@ -549,6 +558,25 @@ class SolidShapeSet(ShapeSet):
         faces = np.arange(len(ids), dtype=np.int64).reshape(-1, 3)
         S = self.basis.reshape(self.n_nodes, 3, self.n_f)[ids]
         return verts, faces, normals, S
+
+
+class factorize:
+    """A sparse LU of a symmetric positive definite matrix, its rows and columns in reverse Cuthill-McKee order
+    (a narrow band for bodies meshed along their length) and factorized without pivoting (none is needed): on a
+    61 000-DOF shaft 5 s and half the fill of SuperLU's default column ordering (33 s). ``solve(b)``."""
+
+    def __init__(self, A):
+        import scipy.sparse.csgraph as cg
+        import scipy.sparse.linalg as sla
+        A = A.tocsr()
+        self.p = cg.reverse_cuthill_mckee(A, symmetric_mode=True)
+        self.inv = np.argsort(self.p)
+        self.lu = sla.splu(A[self.p][:, self.p].tocsc(), permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                           options={"SymmetricMode": True})
+
+    def solve(self, b):
+        b = np.asarray(b)
+        return self.lu.solve(np.ascontiguousarray(b[self.p]))[self.inv]
 
 
 def cache_path(key: str):
