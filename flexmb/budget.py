@@ -66,14 +66,17 @@ def _body_setup_bytes(spec) -> tuple[float, int]:
     copy), the shape tables, H (9 n²) twice, Z and Zm (32 n²), the flat invariants of the full equations
     (21 n²), Γ (15 n²) and its work fields."""
     shapes = getattr(spec, "shapes", None)
-    if shapes is None or spec.geometry is None:
+    if shapes is None:
         return 0.0, 0
     from .shapes import SHAPES
-    size = getattr(SHAPES[shapes.type_name], "size_estimate", None)
+    cls = SHAPES[shapes.type_name]
+    size = getattr(cls, "size_estimate", None)
     if size is None:
         return 0.0, 0
     n_f, n_p = size(shapes, spec.geometry)
-    return 8.0 * (3 * n_p * n_f * 3 + 80.0 * n_f * n_f + 15 * n_p * 3), n_f
+    build = getattr(cls, "build_bytes", None)
+    extra = float(build(shapes)) if build is not None else 0.0
+    return 8.0 * (3 * n_p * n_f * 3 + 80.0 * n_f * n_f + 15 * n_p * 3) + extra, n_f
 
 
 @dataclass
@@ -118,8 +121,11 @@ def check_memory(scenario) -> MemoryEstimate:
         else:
             spec = scenario.bodies[est.largest_body]
             where = f"{getattr(spec, 'source', '') or src}: bodies.{est.largest_body}.shapes"
-            what = (f"the set-up of body '{est.largest_body}' with {est.largest_n_f} elastic coordinates (its "
-                    f"invariants grow with n_f^2) takes {_gb(est.setup)}; use fewer modes")
+            from .shapes import SHAPES
+            hint = getattr(SHAPES[spec.shapes.type_name], "setup_hint", "its invariants grow with n_f^2; use fewer "
+                           "modes")
+            what = (f"the set-up of body '{est.largest_body}' with {est.largest_n_f} elastic coordinates takes "
+                    f"{_gb(est.setup)} ({hint})")
         raise ModelError(f"{where}: this run needs about {_gb(est.total)} of memory and {_gb(avail)} is "
                          f"available: {what}")
     return est

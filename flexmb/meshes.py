@@ -244,3 +244,25 @@ def flat_elements(mesh) -> int:
     a, b, c, d = (p[:, t[k]] for k in range(4))
     vol = np.abs(np.einsum("ij,ij->j", b - a, np.cross(c - a, d - a, axis=0))) / 6.0
     return int(np.sum(vol <= 1e-12 * vol.mean()))
+
+
+def build_bytes(elements: int, vertices: int, element: str) -> float:
+    """Bytes a solid body's build needs beyond its invariants, from its mesh's counts: the element arrays of the
+    assembly (five of (n_e, 3 n_k, 3 n_k) 8-byte numbers), K and M, and the factorization's fill (about
+    30 n^(4/3) entries for n degrees of freedom in reverse Cuthill-McKee order: 64 million measured for a
+    61 000-DOF shaft; bulkier bodies fill more)."""
+    n_k = 10 if element == "quadratic" else 4
+    nodes = vertices + (7 * vertices if element == "quadratic" else 0)        # edges ≈ 7 vertices in a tet mesh
+    n = 3.0 * nodes
+    element_arrays = 5.0 * elements * (3 * n_k) ** 2 * 8
+    matrices = 2.0 * elements * (3 * n_k) ** 2 * 12 / 4                       # K, M after summing duplicates
+    return element_arrays + matrices + 30.0 * n ** (4.0 / 3.0) * 12
+
+
+def available_bytes() -> float:
+    """Memory available to this process (bytes): the system's available pages (8 GB if unknown)."""
+    import os
+    try:
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return float(8 << 30)

@@ -403,6 +403,22 @@ def test_reduced_body_is_cached_by_its_inputs(tmp_path, monkeypatch):
     assert not c.from_cache and len(list(tmp_path.rglob("*.npz"))) == 2
 
 
+def test_mesh_counts_known_before_the_build_and_the_memory_estimate(tmp_path):
+    """The description's element and vertex counts (what the memory estimate uses before anything is built)
+    equal the built meshes' for boxes and cylinders; the estimate of the 61 000-DOF shaft's set-up is 1.59 GB,
+    against 1.49 GB of peak memory measured for its build (benchmarks/README.md), so within 10 % of it."""
+    from flexmb.budget import memory_estimate
+    from flexmb.meshes import build_mesh
+    for name in ("solid_cantilever.yaml", "shaft_base_solid.yaml"):
+        sc = flexmb.load(REPO / "scenarios" / name)
+        spec = next(b for b in sc.bodies.values() if b.shapes is not None).shapes
+        m = build_mesh(spec.mesh)
+        assert (spec.mesh.elements, spec.mesh.vertices) == (m.t.shape[1], m.p.shape[1])
+    key = "bodies.shaft.shapes.fe_solid.mesh.cylinder."
+    sc = flexmb.load(REPO / "scenarios" / "shaft_base_solid.yaml", {key + "cells_along": "60", key + "cells_across": "6"})
+    assert memory_estimate(sc).setup / 2 ** 30 == pytest.approx(1.49, rel=0.1)
+
+
 def _gf(s):
     from flexmb.bodies.ffr import gamma_fields
     return gamma_fields(s._rule[0])
@@ -528,6 +544,8 @@ solver: {t_end: 0.01 s, output_step: 1e-3 s}
     ("poisson_ratio: 0.3", "poisson_ratio: 0.5", "bodies.bar.material.poisson_ratio", "expected a Poisson ratio in (-1, 0.5)"),
     (", poisson_ratio: 0.3", "", "bodies.bar.material", "needs its Poisson ratio"),
     ("cells: [4, 1, 1]", "cells: [4, 0, 1]", "bodies.bar.shapes.fe_solid.mesh.box.cells", "positive integers"),
+    ("cells: [4, 1, 1]", "cells: [1000, 100, 100]", "bodies.bar.shapes.fe_solid.mesh",
+     "expected a mesh this machine can build: 60000000 quadratic tetrahedra need about"),
     ("    shapes:\n", "    geometry: {length: 1 m, section: {circle: {diameter: 1 cm}}}\n    shapes:\n",
      "bodies.bar.geometry", "not allowed with shapes.fe_solid"),
     ("supports: [{at: [0, 0, 0], radius: 14.2 mm}]", "geometric_stiffening: true",

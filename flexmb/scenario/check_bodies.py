@@ -298,6 +298,12 @@ class BodyChecks(Checker):
             return None
         from ..errors import ModelError
         from .. import meshes as fe
+        need, avail = fe.build_bytes(mesh.elements, mesh.vertices, element), fe.available_bytes()
+        if need > 0.8 * avail:
+            self.err(q + ("mesh",), f"expected a mesh this machine can build: {mesh.elements} {element} tetrahedra "
+                     f"need about {need / 2**30:.3g} GB and {avail / 2**30:.3g} GB is available; use fewer cells "
+                     "(or linear elements)")
+            return None
         try:
             skm = fe.build_mesh(mesh)
             problem = fe.mesh_problem(skm)
@@ -359,7 +365,8 @@ class BodyChecks(Checker):
                 self.err(q + ("size",), f"expected three positive lengths, got {show_value(b['size'])}")
                 return None
             L, w, h = (float(x) for x in size)
-            return SolidMesh("box", (L, w, h), cells, bounds=((0.0, -w / 2, -h / 2), (L, w / 2, h / 2)))
+            return SolidMesh("box", (L, w, h), cells, bounds=((0.0, -w / 2, -h / 2), (L, w / 2, h / 2)),
+                             elements=6 * int(np.prod(cells)), vertices=int(np.prod(np.array(cells) + 1)))
         q = p + ("cylinder",)
         keys = ("length", "diameter", "cells_along", "cells_across")
         c = self.mapping(q, m["cylinder"], keys, keys[:2])
@@ -371,7 +378,8 @@ class BodyChecks(Checker):
         nc = self.integer(q + ("cells_across",), c.get("cells_across", ABSENT), minimum=1, default=4)
         if None in (L, d, na, nc):
             return None
-        return SolidMesh("cylinder", (L, d), (na, nc), bounds=((0.0, -d / 2, -d / 2), (L, d / 2, d / 2)))
+        return SolidMesh("cylinder", (L, d), (na, nc), bounds=((0.0, -d / 2, -d / 2), (L, d / 2, d / 2)),
+                         elements=6 * na * nc * nc, vertices=(na + 1) * (nc + 1) ** 2)
 
     def counts(self, p, value, n):
         if not (isinstance(value, list) and len(value) == n and all(isinstance(v, int) and not isinstance(v, bool)
@@ -404,7 +412,8 @@ class BodyChecks(Checker):
             self.err(p, str(exc))
             return None
         lo, hi = mesh.p.min(axis=1), mesh.p.max(axis=1)
-        return SolidMesh("file", file=path, digest=digest, bounds=(tuple(map(float, lo)), tuple(map(float, hi))))
+        return SolidMesh("file", file=path, digest=digest, bounds=(tuple(map(float, lo)), tuple(map(float, hi))),
+                         elements=int(mesh.t.shape[1]), vertices=int(mesh.p.shape[1]))
 
     def solid_regions(self, p, value, nodes, what, directions):
         value = self.listed(p, value, "{at, radius" + (", directions" if directions else "") + "} mappings")

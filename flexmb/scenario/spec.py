@@ -292,6 +292,8 @@ class SolidMesh:
     file: str = ""
     digest: str = ""
     bounds: tuple = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    elements: int = 0               # tetrahedra (known before the mesh is built: the memory estimate)
+    vertices: int = 0
 
     @property
     def length(self) -> float:

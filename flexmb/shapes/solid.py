@@ -177,6 +177,21 @@ class SolidShapeSet(ShapeSet):
         except OSError:                              # a read-only home: no cache, no failure
             pass
 
+    # ------------------------------------------------------------------ cost before paying it
+    setup_hint = "the mesh's assembly and factorization; use a coarser mesh, or linear elements"
+
+    @classmethod
+    def size_estimate(cls, spec: FESolid, geometry=None) -> tuple[int, int]:
+        """(n_f, quadrature points) of the body a description would build (the memory estimate of a run)."""
+        per = 11 if spec.element == "quadratic" else 4
+        return len(spec.names()), per * int(spec.mesh.elements)
+
+    @classmethod
+    def build_bytes(cls, spec: FESolid) -> float:
+        """Bytes the build needs beyond the invariants (``flexmb.meshes.build_bytes``)."""
+        from ..meshes import build_bytes
+        return build_bytes(spec.mesh.elements, spec.mesh.vertices, spec.element)
+
     # ------------------------------------------------------------------ supports and rigid ties
     def _transformation(self) -> None:
         """T (3 n_n, n_z): full displacements from the free nodal DOFs and the interfaces' six each."""
