@@ -266,3 +266,29 @@ def available_bytes() -> float:
         return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):
         return float(8 << 30)
+
+
+class TetLocator:
+    """Which tetrahedron of a mesh holds a point: ``locator(points)`` -> (element (n,), inside (n,)), the element
+    whose barycentric coordinates are least negative, inside when it contains the point to 1e-9 of the mesh's
+    size. ``a`` (n_t, 3) each element's first vertex, ``inv`` (n_t, 3, 3) the inverse of its edge matrix."""
+
+    def __init__(self, mesh):
+        p, t = mesh.p, mesh.t
+        self.a = p[:, t[0]].T
+        A = np.stack([p[:, t[1]].T - self.a, p[:, t[2]].T - self.a, p[:, t[3]].T - self.a], axis=2)
+        self.inv = np.linalg.inv(A)
+        self.size = float(np.max(p.max(axis=1) - p.min(axis=1)))
+
+    def __call__(self, points) -> tuple[np.ndarray, np.ndarray]:
+        points = np.atleast_2d(np.asarray(points, float))
+        cells = np.empty(len(points), np.int64)
+        ok = np.empty(len(points), bool)
+        for i, x in enumerate(points):                      # few points (body points), all elements at once
+            lam = np.einsum("tij,tj->ti", self.inv, x - self.a)
+            lmin = np.minimum(lam.min(axis=1), 1.0 - lam.sum(axis=1))
+            c = int(np.argmax(lmin))
+            cells[i] = c
+            h = np.linalg.norm(np.linalg.inv(self.inv[c]), axis=0).max()
+            ok[i] = lmin[c] >= -1e-9 * self.size / max(h, 1e-300)
+        return cells, ok

@@ -544,6 +544,8 @@ solver: {t_end: 0.01 s, output_step: 1e-3 s}
     ("poisson_ratio: 0.3", "poisson_ratio: 0.5", "bodies.bar.material.poisson_ratio", "expected a Poisson ratio in (-1, 0.5)"),
     (", poisson_ratio: 0.3", "", "bodies.bar.material", "needs its Poisson ratio"),
     ("cells: [4, 1, 1]", "cells: [4, 0, 1]", "bodies.bar.shapes.fe_solid.mesh.box.cells", "positive integers"),
+    ("joints:", "forces:\n  f: {type: force, body: bar, at: [0.5 m, 0, 0], force: [0, 1 N, 0]}\njoints:",
+     "forces.f.at", "expected a point of the solid body 'bar' (inside its mesh"),
     ("cells: [4, 1, 1]", "cells: [1000, 100, 100]", "bodies.bar.shapes.fe_solid.mesh",
      "expected a mesh this machine can build: 60000000 quadratic tetrahedra need about"),
     ("    shapes:\n", "    geometry: {length: 1 m, section: {circle: {diameter: 1 cm}}}\n    shapes:\n",

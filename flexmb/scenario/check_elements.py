@@ -48,6 +48,8 @@ class ElementChecks(Checker):
         if at is None or body == "world":
             return at
         spec = self.bodies.get(body)
+        if spec is not None and getattr(spec.shapes, "type_name", "") == "fe_solid":
+            return self.solid_point(p, body, spec.shapes, at, raw)
         if spec is None or spec.kind is not BodyKind.FLEXIBLE or spec.geometry is None:
             return at                      # rigid bodies take any point (their frame extends rigidly)
         g = spec.geometry
@@ -60,6 +62,20 @@ class ElementChecks(Checker):
                         f"axis, {where}), got {show_value(raw)}")
             return None
         return at
+
+    def solid_point(self, p, body, shapes, at, raw):
+        """A point of a solid body: one of its interface points, or inside its mesh."""
+        from ..meshes import TetLocator, build_mesh
+        size = shapes.mesh.length
+        if any(np.linalg.norm(at - np.asarray(i.at, float)) <= 1e-9 * size for i in shapes.interfaces):
+            return at
+        if TetLocator(build_mesh(shapes.mesh))(at[None])[1][0]:
+            return at
+        lo, hi = shapes.mesh.bounds
+        itf = ", ".join(str(list(i.at)) for i in shapes.interfaces) or "none"
+        self.err(p, f"expected a point of the solid body '{body}' (inside its mesh, within {list(lo)} to {list(hi)} "
+                    f"m, or one of its interface points: {itf}), got {show_value(raw)}")
+        return None
 
     def body_name(self, p, value, *, world: bool) -> str | None:
         return self._name(p, value, "body", (["world"] if world else []) + list(self.bodies_raw))

@@ -355,6 +355,7 @@ class SolidShapeSet(ShapeSet):
         return 1.0 / X[int(np.flatnonzero(a >= big * (1 - 1e-4))[0])] if big > 0 else 1.0
 
     def _set_basis(self, full: np.ndarray, itf: np.ndarray, w: np.ndarray) -> None:
+        import scipy.linalg
         n_f = full.shape[1]
         scale = np.array([self._sign_scale(full[:, k]) for k in range(n_f)])
         full = full * scale
@@ -371,7 +372,7 @@ class SolidShapeSet(ShapeSet):
                 Y[1::3] = X[1::3]
                 Mx = X.T @ (self.M @ X)
                 My = X.T @ (self.M @ Y)
-                mu, C = scipy_eigh(0.5 * (My + My.T), 0.5 * (Mx + Mx.T))
+                mu, C = scipy.linalg.eigh(0.5 * (My + My.T), 0.5 * (Mx + Mx.T))
                 C = C[:, ::-1]                                          # most y-motion first
                 X2, I2 = X @ C, itf[:, :, [a, b]] @ C
                 for j, col in enumerate((a, b)):
@@ -419,25 +420,13 @@ class SolidShapeSet(ShapeSet):
 
     # ------------------------------------------------------------------ points in the mesh
     def _tet_maps(self) -> None:
-        p, t = self.mesh.p, self.mesh.t
-        a = p[:, t[0]].T
-        A = np.stack([p[:, t[1]].T - a, p[:, t[2]].T - a, p[:, t[3]].T - a], axis=2)   # (n_t, 3, 3)
-        self._tet_a, self._tet_inv = a, np.linalg.inv(A)
-        self._size = float(np.max(p.max(axis=1) - p.min(axis=1)))
+        from ..meshes import TetLocator
+        self._locator = TetLocator(self.mesh)
+        self._tet_a, self._tet_inv, self._size = self._locator.a, self._locator.inv, self._locator.size
 
-    def _find(self, points: np.ndarray, *, strict: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """(element, inside) of body points (n, 3): the tetrahedron whose barycentric coordinates are least
-        negative; inside when that one contains the point (to 1e-9 of the body's size)."""
-        cells = np.empty(len(points), np.int64)
-        ok = np.empty(len(points), bool)
-        for i, x in enumerate(points):
-            lam = np.einsum("tij,tj->ti", self._tet_inv, x - self._tet_a)
-            lmin = np.minimum(lam.min(axis=1), 1.0 - lam.sum(axis=1))
-            c = int(np.argmax(lmin))
-            cells[i] = c
-            h = np.linalg.norm(np.linalg.inv(self._tet_inv[c]), axis=0).max()
-            ok[i] = lmin[c] >= -1e-9 * self._size / max(h, 1e-300)
-        return cells, ok
+    def _find(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(element, inside) of body points (n, 3) (``flexmb.meshes.TetLocator``)."""
+        return self._locator(points)
 
     def _interface_of(self, points: np.ndarray) -> np.ndarray:
         out = np.full(len(points), -1)
@@ -606,11 +595,6 @@ def cache_path(key: str):
         root = os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
                             "flexmb")
     return Path(root) / "fe_solid" / f"{key}.npz"
-
-
-def scipy_eigh(a, b):
-    import scipy.linalg
-    return scipy.linalg.eigh(a, b)
 
 
 SHAPES.register("fe_solid")(SolidShapeSet)
