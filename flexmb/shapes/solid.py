@@ -538,9 +538,12 @@ class SolidShapeSet(ShapeSet):
 
     def supports(self) -> list[tuple[np.ndarray, str]]:
         out = []
-        for s in self.spec.supports:
-            kind = "clamped" if set(s.directions) == set(SOLID_DIRECTIONS) else "pinned"
-            out.append((np.asarray(s.at, float), kind))
+        for s in self.spec.supports:                    # drawn where they hold the lateral motion
+            held = set(s.directions)
+            if held == set(SOLID_DIRECTIONS):
+                out.append((np.asarray(s.at, float), "clamped"))
+            elif {"y", "z"} <= held:
+                out.append((np.asarray(s.at, float), "pinned"))
         return out
 
     def surface(self):
