@@ -353,11 +353,12 @@ def test_free_floating_solid_conserves_momentum_and_energy(tmp_path):
 def test_rigid_limit_matches_pinocchio(tmp_path):
     """The solid bar's rigid-body block of the FFR mass matrix equals Pinocchio's spatial inertia of the box
     (m = ρ L w h about its centre of mass at (L/2, 0, 0), I = m/12 diag(w² + h², L² + h², L² + w²)) to 1e-12; and
-    the steel bar and the bar made 4 times stiffer, tumbling freely at 45 rad/s for 0.02 s from its undeformed
+    the steel bar and the bar made 16 times stiffer, tumbling freely at 45 rad/s for 0.02 s from their undeformed
     shape, keep the angular velocity history of the rigid box (a rigid body of that inertia, the free flyer
-    Pinocchio integrates) to 3e-5 of |ω| (measured 1.5e-5: the deflection the spin causes, (Ω/ω₁)² ≈ 5e-3 of the
-    bar's size, and its vibration), and the stiffer bar closer (7.3e-6 measured; asserted: at most 0.7 times the
-    steel bar's difference)."""
+    Pinocchio integrates) to 3e-5 of |ω| (measured 1.47e-5) and 3.7e-6: the difference is the angular momentum
+    the elastic vibration set off by the spin carries, its velocity ~ deflection × ω₁ ~ E^(-1/2), so 16 times
+    stiffer is 4 times closer (3 to 5.5 asserted; measured 4.0). (The stiffer bar's explicit steps try stages
+    beyond the second-order field's range; the integrator rejects them and goes on.)"""
     import pinocchio as pin
     L, w, h = 0.4, 0.04, 0.02
     m = RHO * L * w * h
@@ -376,7 +377,7 @@ solver: {{t_end: 0.02 s, output_step: 1e-4 s, rtol: 1e-10}}
 """)
     ref = np.asarray(flexmb.simulate(flexmb.load(rigid)).joints["float"].v)[:, 3:]
     errs = []
-    for factor in (1.0, 4.0):
+    for factor in (1.0, 16.0):
         sc = _free_solid(tmp_path, youngs=f"{2.07e11 * factor} Pa", elastic=False)
         if factor == 1.0:
             dyn, _ = build_body(sc.bodies["bar"])
@@ -385,7 +386,7 @@ solver: {{t_end: 0.02 s, output_step: 1e-4 s, rtol: 1e-10}}
                                        atol=1e-12 * m)
         wf = np.asarray(flexmb.simulate(sc).joints["float"].v)[:, 3:]
         errs.append(np.abs(wf - ref).max() / np.abs(ref).max())
-    assert errs[0] < 3e-5 and errs[1] < 0.7 * errs[0], errs
+    assert errs[0] < 3e-5 and 3.0 < errs[0] / errs[1] < 5.5, errs
 
 
 # ---------------------------------------------------------------------------- cache, files

@@ -68,11 +68,24 @@ def integrate(problem, t_out: np.ndarray, *, method: str = "dop853", rtol: float
     t_end = float(t_out[-1])
     nfev = [0]
 
+    breakdown = []
+
     def fun(t, y):
         nfev[0] += 1
-        return rhs(t, y)
+        try:
+            return rhs(t, y)
+        except ModelBreakdown as exc:
+            if solver_started[0] == 0:
+                raise                               # the initial state itself is beyond the model's range
+            # a trial stage beyond the range (an explicit step too long for a stiff body): an error estimate
+            # this large makes the controller reject the step and shorten it; kept to explain a failure
+            breakdown[:] = [exc]
+            return np.full(len(y), 1e300)
+
+    solver_started = [0]
 
     solver = DOP853(fun, float(t_out[0]), np.array(y0, float), t_end, rtol=rtol, atol=atol)
+    solver_started[0] = 1
     k = 1           # next output index to fill
     steps = 0
     status, message, t_fail = "complete", "", None
@@ -84,6 +97,8 @@ def integrate(problem, t_out: np.ndarray, *, method: str = "dop853", rtol: float
                     status, t_fail = "failed", float(solver.t)
                     if not np.all(np.isfinite(solver.y)):
                         message = "the state became non-finite (inf or nan)"
+                    elif breakdown:
+                        message = str(breakdown[0])
                     else:
                         message = f"the integrator gave up: {msg} (the solution is likely unbounded)"
                         why = problem.diagnose(float(solver.t), solver.y) if getattr(problem, "diagnose", None) else ""
@@ -94,7 +109,8 @@ def integrate(problem, t_out: np.ndarray, *, method: str = "dop853", rtol: float
                 t_now = solver.t
                 if project is not None:
                     solver.y, dr = project(t_now, solver.y)
-                    solver.f = fun(t_now, solver.y)
+                    nfev[0] += 1
+                    solver.f = rhs(t_now, solver.y)
                     record_drift(problem, dr)
                 j = k
                 while j < n and t_out[j] <= t_now:
