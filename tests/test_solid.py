@@ -389,6 +389,41 @@ solver: {{t_end: 0.02 s, output_step: 1e-4 s, rtol: 1e-10}}
     assert errs[0] < 3e-5 and 3.0 < errs[0] / errs[1] < 5.5, errs
 
 
+def test_link_pinned_at_a_solid_interface_conserves_energy(tmp_path):
+    """A rigid link on a revolute joint at the tip interface of a clamped solid bar (Craig-Bampton, the tip face
+    tied to the joint's point), released at 90° under gravity, no damping, 0.05 s by DOP853: the joint on the
+    solid's body point moves with the tied face (the link's swing deflects the tip by 73 µm), and the energy balance
+    closes to 1e-9 of the largest energy exchanged (measured 2e-13: the integration at rtol 1e-9 keeps the energy
+    far better than its tolerance here, the output quadrature of the zero work is exact)."""
+    p = tmp_path / "link.yaml"
+    p.write_text("""
+name: solid_link
+bodies:
+  bar:
+    kind: flexible
+    material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}
+    shapes:
+      fe_solid:
+        mesh: {box: {size: [0.4 m, 0.02 m, 0.02 m], cells: [8, 1, 1]}}
+        supports: [{at: [0, 0, 0], radius: 14.2 mm}]
+        reduction: {method: craig_bampton, modes: 2, interfaces: [{at: [0.4 m, 0, 0], radius: 14.2 mm}]}
+  link:
+    kind: rigid
+    geometry: {length: 0.2 m, section: {circle: {diameter: 10 mm}}}
+    material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3}
+joints:
+  root: {type: fixed, parent: world, child: bar}
+  pin: {type: revolute, axis: y, parent: bar, at: [0.4 m, 0, 0], child: link}
+gravity: [0, 0, -9.81 m/s^2]
+outputs: {points: {tip: {body: bar, at: [0.4 m, 0, 0]}}}
+solver: {t_end: 0.05 s, output_step: 1e-4 s, rtol: 1e-9}
+""")
+    res = flexmb.simulate(flexmb.load(p))
+    e = res.energy_summary()
+    assert abs(e["balance_error_max"]) <= 1e-9 * max(abs(e["gravity"]), abs(e["kinetic"])), e
+    assert np.abs(res.points["tip"].displacement).max() > 5e-5          # the swing deflects the bar
+
+
 # ---------------------------------------------------------------------------- cache, files
 def test_reduced_body_is_cached_by_its_inputs(tmp_path, monkeypatch):
     """A second build of the same body loads it from the cache (same basis, invariants' rule and Γ bit for bit);
