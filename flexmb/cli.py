@@ -327,6 +327,11 @@ def format_summary(results, files: dict[str, Path], *, animation=None) -> str:
            + (f", {results.extra['method']}" if results.extra.get("method") not in (None, "dop853") else "") + ")")
     lines = [f"{results.name}: simulated {results.time_reached:.6g} s of {results.t_end:.6g} s "
              f"{how}, wall time {results.wall_time_s:.3g} s"]
+    for name, info in (results.extra.get("bodies_built") or {}).items():
+        how = (f"loaded from the cache in {info['seconds'] * 1e3:.3g} ms" if info["from_cache"] else
+               f"built in {info['seconds']:.3g} s" + (" (cached for the next runs)" if info.get("cache") else ""))
+        lines.append(f"body '{name}': {info['dofs']} finite-element degrees of freedom reduced to "
+                     f"{info['coordinates']} coordinates, {how}")
     if results.extra.get("consistency_message"):
         lines.append(results.extra["consistency_message"])
     drift = results.extra.get("constraint_drift")

@@ -191,6 +191,9 @@ def simulate(scenario: Scenario, *, progress=None) -> Results:
              "driven_joints": [d.joint for d, _, _ in model.drivers]}
     if note:
         extra["energy_note"] = note
+    built = {b.name: b.shapes.build_info for b in model.bodies if getattr(b.shapes, "build_info", None)}
+    if built:
+        extra["bodies_built"] = built
     rot = getattr(problem, "corotation", None)
     if method == "exact" and rot is not None:
         extra["exact_frame"] = {"frame": "non-rotating", "averaged_departure": float(rot.departure)}

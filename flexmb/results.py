@@ -42,7 +42,7 @@ import numpy as np
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
 # ``Results.extra`` entries the file keeps (JSON texts in root attributes)
 _EXTRA_KEYS = ("initial_consistency", "constraint_drift", "energy_note", "energy_quadrature_error", "method", "exact_frame",
-               "driven_joints", "work_estimate")
+               "driven_joints", "work_estimate", "bodies_built")
 
 
 def _rows(a, n: int) -> np.ndarray:
@@ -276,7 +276,8 @@ class Results:
         }
         if self.extra.get("energy_note"):
             out["energy_note"] = self.extra["energy_note"]
-        for key in ("initial_consistency", "constraint_drift", "method", "exact_frame", "work_estimate"):
+        for key in ("initial_consistency", "constraint_drift", "method", "exact_frame", "work_estimate",
+                    "bodies_built"):
             if key in self.extra:
                 out[key] = self.extra[key]
         return out

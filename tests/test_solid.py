@@ -455,6 +455,25 @@ def test_mesh_counts_known_before_the_build_and_the_memory_estimate(tmp_path):
     assert memory_estimate(sc).setup / 2 ** 30 == pytest.approx(1.49, rel=0.1)
 
 
+def test_a_run_says_whether_the_solid_was_built_or_loaded(tmp_path, monkeypatch, capsys):
+    """`flexmb run` prints, per solid body, its finite-element size, its coordinates and whether it was built (and
+    cached) or loaded from the cache; summary.json carries the same (``bodies_built``)."""
+    import json
+
+    from flexmb import cli
+    monkeypatch.setenv("FLEXMB_CACHE", str(tmp_path / "cache"))
+    scen = str(REPO / "scenarios" / "solid_cantilever.yaml")
+    said = []
+    for k in range(2):
+        out = tmp_path / f"run{k}"
+        assert cli.main(["run", scen, "--out", str(out), "--no-plots", "--no-animation"]) == 0
+        said.append(capsys.readouterr().out)
+        info = json.loads((out / "summary.json").read_text())["bodies_built"]["bar"]
+        assert info["dofs"] == 1575 and info["coordinates"] == 6 and info["from_cache"] is bool(k)
+    assert "body 'bar': 1575 finite-element degrees of freedom reduced to 6 coordinates, built in" in said[0]
+    assert "loaded from the cache in" in said[1]
+
+
 def _gf(s):
     from flexmb.bodies.ffr import gamma_fields
     return gamma_fields(s._rule[0])

@@ -73,11 +73,16 @@ class SolidShapeSet(ShapeSet):
         self.nodes = node_positions(self.mesh, spec.element)
         self.n_nodes = self.nodes.shape[1]
         self._tet_maps()
+        import time
+        t0 = time.perf_counter()
         self.cache_file = cache_path(self._cache_key())
         self.from_cache = self._load()
         if not self.from_cache:
             self._build()
             self._save()
+        self.build_info = {"dofs": 3 * self.n_nodes, "coordinates": self.n_f, "seconds": time.perf_counter() - t0,
+                           "from_cache": bool(self.from_cache),
+                           "cache": str(self.cache_file) if self.cache_file is not None else None}
 
     def _build(self) -> None:
         self.K, self.M, self._vb = assemble(self.mesh, youngs_modulus=self._E, poisson_ratio=self._nu,
