@@ -149,6 +149,7 @@ class Linearizer:
         self._poly = self._polynomial()
         self._split = self._complex_split()
         self._state_poly = self._state_polynomials() if self._split is not None else None
+        self._gyro = self._gyroscopic_block() if self._state_poly is not None else None
 
     def _spin_axes(self) -> list:
         """Per flexible body, the unit axis (body axes) its frame turns about per unit speed of the swept
@@ -489,7 +490,10 @@ class Linearizer:
             return
         v = np.array(todo)[:, None, None]
         ev = [np.linalg.eigvals(A0[None] + v * (A1[None] + v * A2[None])) if A0.size
-              else np.zeros((len(todo), 0), complex) for A0, A1, A2 in blocks]
+              else np.zeros((len(todo), 0), complex) for A0, A1, A2 in blocks[1:]]
+        gyro = self._gyroscopic_eigvals(np.array(todo)) if self._gyro is not None else None
+        A0, A1, A2 = blocks[0]
+        ev.insert(0, gyro if gyro is not None else np.linalg.eigvals(A0[None] + v * (A1[None] + v * A2[None])))
         for k, x in enumerate(todo):
             self._remember(("complex", x), self._complex_result(ev[0][k], ev[1][k], split[2], True))
 
@@ -516,6 +520,62 @@ class Linearizer:
             out.append(tuple(mats))
         return out
 
+    def _gyroscopic_block(self):
+        """(M, C (3,), K (3,)) of the complex whirl block as quadratics in the speed if it is undamped and
+        gyroscopic — M and the K_k Hermitian, the C_k skew-Hermitian (to 1e-12 of their size) — else None; then
+        ``_gyroscopic_eigvals`` solves it as a Hermitian-definite eigenproblem."""
+        if self._poly is None or self._split is None:
+            return None
+        ixyy, ixyz, _ = self._ix
+        pick = (lambda X: X[ixyy] - 1j * X[ixyz])
+        M = pick(self._M)
+        (C0, C1, C2), (K0, K1, K2) = [[pick(X) for X in part] for part in self._poly[:2]]
+        if not len(M):
+            return None
+        scale = max(float(np.abs(X).max(initial=0.0)) for X in (M, K0, K1, K2, C0, C1, C2)) or 1.0
+
+        def off(X, sign):
+            return float(np.abs(X - sign * X.conj().T).max(initial=0.0))
+
+        if max(off(M, 1), *(off(K, 1) for K in (K0, K1, K2)), *(off(C, -1) for C in (C0, C1, C2))) > 1e-12 * scale:
+            return None
+        return M, (C0, C1, C2), (K0, K1, K2)
+
+    def _gyroscopic_eigvals(self, speeds: np.ndarray):
+        """Body-frame eigenvalues s (n_speeds, 2 n) of the undamped gyroscopic whirl block at ``speeds``, or None
+        where that form does not apply. In the non-rotating frame ξ = e^{iΩt} ζ the block reads
+        M ξ̈ + C_ξ ξ̇ + K_ξ ξ = 0, C_ξ = C − 2iΩM (skew-Hermitian), K_ξ = K − iΩC − Ω²M (Hermitian, positive definite
+        for a rotor held by its bearings); with ξ ∝ e^{iωt} and u = ωv, (K_ξ + iωC_ξ − ω²M) v = 0 is the Hermitian
+        pencil diag(K_ξ, M) x = ω [[−iC_ξ, M], [M, 0]] x, whose eigenvalues μ = 1/ω are those of the Hermitian
+        L⁻¹ B L⁻ᴴ (L the Cholesky factor of the definite diag(K_ξ, M)): ``eigvalsh`` in place of ``eigvals`` of the
+        non-Hermitian state matrix. Back in the body frame s = i(ω − Ω). None (the general path then) if K_ξ is not
+        positive definite at some speed (a rotor free to translate)."""
+        M, (C0, C1, C2), (K0, K1, K2) = self._gyro
+        v = np.asarray(speeds, float)[:, None, None]
+        C = C0[None] + v * (C1[None] + v * C2[None])
+        K = K0[None] + v * (K1[None] + v * K2[None])
+        Ce = C - 2j * v * M[None]
+        Ke = K - 1j * v * C - v * v * M[None]
+        Ke = 0.5 * (Ke + Ke.conj().transpose(0, 2, 1))
+        try:
+            LK = np.linalg.cholesky(Ke)
+            LM = np.linalg.cholesky(0.5 * (M + M.conj().T))
+        except np.linalg.LinAlgError:
+            return None
+        n = len(M)
+        Li = np.linalg.inv(LK)                                         # (n_s, n, n)
+        H = 1j * Ce
+        T11 = -Li @ H @ Li.conj().transpose(0, 2, 1)
+        T12 = Li @ LM[None]
+        B = np.zeros((len(v), 2 * n, 2 * n), complex)
+        B[:, :n, :n] = 0.5 * (T11 + T11.conj().transpose(0, 2, 1))
+        B[:, :n, n:] = T12
+        B[:, n:, :n] = T12.conj().transpose(0, 2, 1)
+        mu = np.linalg.eigvalsh(B)
+        if not np.all(np.abs(mu) > 0):
+            return None
+        return 1j * (1.0 / mu - v[:, :, 0])
+
     @staticmethod
     def _first_order_eigvals(M, C, K):
         """Eigenvalues of [[0, I], [−M⁻¹K, −M⁻¹C]] (size 2n)."""
@@ -534,8 +594,11 @@ class Linearizer:
         iy, iz, other = split
         blocks = self._state_poly
         if blocks is not None:             # the state matrices as quadratics in the speed: adds, then eigvals
+            g = self._gyroscopic_eigvals(np.array([float(speed)])) if self._gyro is not None else None
             sc, sa = (np.linalg.eigvals(A0 + speed * (A1 + speed * A2)) if A0.size else np.zeros(0, complex)
-                      for A0, A1, A2 in blocks)
+                      for A0, A1, A2 in (blocks[:1] if g is None else [(np.zeros((0, 0)),) * 3]) + blocks[1:])
+            if g is not None:
+                sc = g[0]
             return self._complex_result(sc, sa, other, labels)
         else:
             ixyy, ixyz, ixoo = self._ix

@@ -248,3 +248,39 @@ def test_complex_whirl_coordinate_equals_the_general_eigenproblem(name):
         assert (ga == gb).all() and (ka == kb).all()
     single = Linearizer(flexmb.load(str(REPO / "scenarios" / "campbell_single_plane.yaml")))
     assert single._complex_split() is None
+
+
+@pytest.mark.parametrize("name, hermitian", [("campbell_seed.yaml", True), ("rotor_two_disks.yaml", True),
+                                             ("shaft_internal_damping.yaml", False)])
+def test_undamped_gyroscopic_campbell_by_the_hermitian_pencil(name, hermitian):
+    """An undamped axisymmetric rotor's whirl block (M, K Hermitian, C skew-Hermitian) is solved as the
+    Hermitian-definite pencil of its non-rotating form (``Linearizer._gyroscopic_eigvals``: eigvalsh in place of
+    eigvals): over 0-3000 rad/s its frequencies equal the general path's to 1e-10 relative (measured 7e-13), its
+    growth rates are zero (the general path's are round-off, up to 1e-10 1/s), the whirl senses (at speed) and
+    critical speeds the same; a damped rotor keeps the general path (its block is not skew-Hermitian)."""
+    from pathlib import Path
+
+    import flexmb
+    from flexmb.linear import Linearizer
+    sc = flexmb.load(Path(__file__).resolve().parents[1] / "scenarios" / name)
+    assert (Linearizer(sc)._gyro is not None) is hermitian
+    speeds = np.linspace(0.0, 3000.0, 41)
+    a = flexmb.modes(sc, speeds=speeds, frame="inertial")
+    orig = Linearizer._gyroscopic_block
+    try:
+        Linearizer._gyroscopic_block = lambda self: None
+        b = flexmb.modes(sc, speeds=speeds, frame="inertial")
+    finally:
+        Linearizer._gyroscopic_block = orig
+    fa, fb = np.asarray(a.frequencies), np.asarray(b.frequencies)
+    assert np.abs(fa - fb).max() <= 1e-10 * np.abs(fb).max()
+    assert np.abs(np.asarray(a.growth_rates) - np.asarray(b.growth_rates)).max() <= 1e-9
+    if hermitian:
+        lat = np.asarray(a.kinds[0]) == "lateral"
+        assert np.abs(np.asarray(a.growth_rates)[:, lat]).max() == 0.0
+    def labelled(c):                      # (frequency, whirl) per speed, in an order that degenerate pairs share
+        top = float(np.abs(np.asarray(c.frequencies)).max())
+        return [sorted(zip(np.round(np.asarray(f) / top, 9), w)) for f, w in zip(c.frequencies, c.whirl)]
+
+    assert labelled(a)[1:] == labelled(b)[1:]           # (at rest forward and backward coincide)
+    np.testing.assert_allclose(a.critical_speeds, b.critical_speeds, rtol=1e-9)
