@@ -478,6 +478,15 @@ class Linearizer:
         self._ix = (np.ix_(iy, iy), np.ix_(iy, iz), np.ix_(other, other))
         return iy, iz, other
 
+    def _whirl_block(self, X):
+        """X_c = X_yy − i X_yz: the matrix of the complex whirl coordinate ζ = q_y + i q_z (``_complex_split``)."""
+        ixyy, ixyz, _ = self._ix
+        return X[ixyy] - 1j * X[ixyz]
+
+    def _other_block(self, X):
+        """X of the unpaired coordinates (axial, torsion)."""
+        return X[self._ix[2]]
+
     def prefetch(self, speeds) -> None:
         """Solve the complex whirl eigenproblems of all ``speeds`` in one batched call (axisymmetric rotors with
         the speed polynomial), filling the per-speed cache that ``eigen`` reads."""
@@ -503,9 +512,8 @@ class Linearizer:
         (``_polynomial``). None without the polynomial (gravity, speed tables)."""
         if self._poly is None:
             return None
-        ixyy, ixyz, ixoo = self._ix
         out = []
-        for pick in ((lambda X: X[ixyy] - 1j * X[ixyz]), (lambda X: X[ixoo])):
+        for pick in (self._whirl_block, self._other_block):
             M = pick(self._M)
             n = len(M)
             (C0, C1, C2), (K0, K1, K2) = [[pick(X) for X in part] for part in self._poly[:2]]
@@ -526,8 +534,7 @@ class Linearizer:
         ``_gyroscopic_eigvals`` solves it as a Hermitian-definite eigenproblem."""
         if self._poly is None or self._split is None:
             return None
-        ixyy, ixyz, _ = self._ix
-        pick = (lambda X: X[ixyy] - 1j * X[ixyz])
+        pick = self._whirl_block
         M = pick(self._M)
         (C0, C1, C2), (K0, K1, K2) = [[pick(X) for X in part] for part in self._poly[:2]]
         if not len(M):
@@ -601,11 +608,10 @@ class Linearizer:
                 sc = g[0]
             return self._complex_result(sc, sa, other, labels)
         else:
-            ixyy, ixyz, ixoo = self._ix
             lm = self.linear_model(speed)
             comp = [lm.M, lm.C, lm.K]
-            sc = self._first_order_eigvals(*[X[ixyy] - 1j * X[ixyz] for X in comp])
-            sa = self._first_order_eigvals(*[X[ixoo] for X in comp]) if len(other) else np.zeros(0, complex)
+            sc = self._first_order_eigvals(*map(self._whirl_block, comp))
+            sa = self._first_order_eigvals(*map(self._other_block, comp)) if len(other) else np.zeros(0, complex)
         return self._complex_result(sc, sa, other, labels)
 
     def _complex_result(self, sc, sa, other, labels):

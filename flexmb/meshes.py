@@ -215,17 +215,24 @@ def nearest_distance(nodes: np.ndarray, at) -> float:
     return float(np.linalg.norm(nodes - np.asarray(at, float)[:, None], axis=0).min())
 
 
+def turn_arms(r: np.ndarray) -> np.ndarray:
+    """(k, 3, 3): the matrices X_i of θ ↦ θ × r_i for arms r (k, 3) (a point at arm r from a centre that turns by a
+    small θ moves by X θ)."""
+    out = np.zeros((len(r), 3, 3))
+    x, y, z = r[:, 0], r[:, 1], r[:, 2]
+    out[:, 0, 1], out[:, 0, 2] = z, -y
+    out[:, 1, 0], out[:, 1, 2] = -z, x
+    out[:, 2, 0], out[:, 2, 1] = y, -x
+    return out
+
+
 def tie_rank(nodes: np.ndarray, at) -> int:
-    """Rank of the rigid tie of these nodes (3, k) to the point ``at``: 6 when their motion fixes the point's
-    translation and rotation (at least three nodes not in one line)."""
-    r = nodes - np.asarray(at, float)[:, None]
-    rows = []
-    for k in range(r.shape[1]):
-        x, y, z = r[:, k]
-        rows.append(np.array([[1, 0, 0, 0, z, -y], [0, 1, 0, -z, 0, x], [0, 0, 1, y, -x, 0]], float))
-    A = np.vstack(rows) if rows else np.zeros((0, 6))
-    if not len(A):
+    """Rank of the rigid tie of these nodes (3, k) to the point ``at``: 6 when their motion u_i = u + θ × r_i fixes
+    the point's translation and rotation (at least three nodes not in one line)."""
+    r = (nodes - np.asarray(at, float)[:, None]).T
+    if not len(r):
         return 0
+    A = np.concatenate([np.tile(np.eye(3), (len(r), 1, 1)), turn_arms(r)], axis=2).reshape(-1, 6)
     sv = np.linalg.svd(A / max(np.abs(A).max(), 1.0), compute_uv=False)
     return int(np.sum(sv > 1e-9 * sv[0]))
 

@@ -17,7 +17,8 @@ import flexmb
 from flexmb.bodies import build_body
 from flexmb.errors import ModelError
 from flexmb.scenario.spec import FESolid, Material, Reduction, SolidMesh, SolidRegion
-from flexmb.shapes.fe_solid import assemble, assemble_reference, box_mesh, cylinder_mesh, node_positions
+from flexmb.meshes import box_mesh, cylinder_mesh, node_positions
+from flexmb.shapes.fe_solid import assemble, assemble_reference
 from flexmb.shapes.solid import SolidShapeSet
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -43,6 +44,14 @@ def _field(nodes, f):
     """Nodal vector (3 n_n) of the vector field f(x) (3, n) -> (3, n) (exact in the element's space for fields of
     its degree)."""
     return f(nodes).T.ravel()
+
+
+def _steel_solid(name, mesh, supports, reduction, youngs="2.07e11 Pa"):
+    """The YAML of a steel ``fe_solid`` body as it stands under ``bodies:`` (mesh, supports, reduction as YAML)."""
+    return (f"  {name}:\n    kind: flexible\n"
+            f"    material: {{youngs_modulus: {youngs}, density: 7700 kg/m^3, poisson_ratio: 0.3}}\n"
+            f"    shapes:\n      fe_solid:\n        mesh: {mesh}\n        supports: {supports}\n"
+            f"        reduction: {reduction}\n")
 
 
 # ---------------------------------------------------------------------------- elements
@@ -277,18 +286,12 @@ def test_rotating_solid_blade_against_wright(tmp_path):
     nondimensional speeds 2 … 12, to 3e-3 (measured 1.0e-3 … 2.2e-3: the mesh, 12 modes as Ritz basis, and the
     solid's own 3-D root; the table is Euler-Bernoulli). The frequency at rest is within 0.3 % of the table's."""
     p = tmp_path / "blade.yaml"
+    blade = _steel_solid("blade", "{box: {size: [1 m, 0.02 m, 0.02 m], cells: [40, 2, 2]}}",
+                         "[{at: [0, 0, 0], radius: 14.2 mm}]", "{method: modes, modes: 12}")
     p.write_text("""
 name: solid_blade
 bodies:
-  blade:
-    kind: flexible
-    material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}
-    shapes:
-      fe_solid:
-        mesh: {box: {size: [1 m, 0.02 m, 0.02 m], cells: [40, 2, 2]}}
-        supports: [{at: [0, 0, 0], radius: 14.2 mm}]
-        reduction: {method: modes, modes: 12}
-joints:
+""" + blade + """joints:
   hub: {type: revolute, axis: z, parent: world, child: blade}
 drivers:
   hub: {speed: 1 rad/s}
@@ -309,18 +312,12 @@ solver: {t_end: 1 s, output_step: 0.01 s}
 def _free_solid(tmp_path, youngs="2.07e11 Pa", elastic=True):
     p = tmp_path / "free_solid.yaml"
     elastic_line = "  bar: {q_f: {mode.1: 1 mm}, q_f_dot: {mode.2: 0.3 m/s}}\n" if elastic else ""
+    bar = _steel_solid("bar", "{box: {size: [0.4 m, 0.04 m, 0.02 m], cells: [4, 2, 1]}}",
+                       "[{at: [0, 0, 0], radius: 0.0224}]", "{method: modes, modes: 4}", youngs)
     p.write_text(f"""
 name: free_solid
 bodies:
-  bar:
-    kind: flexible
-    material: {{youngs_modulus: {youngs}, density: 7700 kg/m^3, poisson_ratio: 0.3}}
-    shapes:
-      fe_solid:
-        mesh: {{box: {{size: [0.4 m, 0.04 m, 0.02 m], cells: [4, 2, 1]}}}}
-        supports: [{{at: [0, 0, 0], radius: 0.0224}}]
-        reduction: {{method: modes, modes: 4}}
-joints:
+{bar}joints:
   float: {{type: free, parent: world, child: bar}}
 initial:
 {elastic_line}  float:
@@ -396,18 +393,13 @@ def test_link_pinned_at_a_solid_interface_conserves_energy(tmp_path):
     closes to 1e-9 of the largest energy exchanged (measured 2e-13: the integration at rtol 1e-9 keeps the energy
     far better than its tolerance here, the output quadrature of the zero work is exact)."""
     p = tmp_path / "link.yaml"
+    bar = _steel_solid("bar", "{box: {size: [0.4 m, 0.02 m, 0.02 m], cells: [8, 1, 1]}}",
+                       "[{at: [0, 0, 0], radius: 14.2 mm}]",
+                       "{method: craig_bampton, modes: 2, interfaces: [{at: [0.4 m, 0, 0], radius: 14.2 mm}]}")
     p.write_text("""
 name: solid_link
 bodies:
-  bar:
-    kind: flexible
-    material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}
-    shapes:
-      fe_solid:
-        mesh: {box: {size: [0.4 m, 0.02 m, 0.02 m], cells: [8, 1, 1]}}
-        supports: [{at: [0, 0, 0], radius: 14.2 mm}]
-        reduction: {method: craig_bampton, modes: 2, interfaces: [{at: [0.4 m, 0, 0], radius: 14.2 mm}]}
-  link:
+""" + bar + """  link:
     kind: rigid
     geometry: {length: 0.2 m, section: {circle: {diameter: 10 mm}}}
     material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3}
@@ -488,15 +480,7 @@ def test_mesh_file_equals_the_built_in_mesh(tmp_path):
     text = """
 name: bar
 bodies:
-  bar:
-    kind: flexible
-    material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}
-    shapes:
-      fe_solid:
-        mesh: MESH
-        supports: [{at: [0, 0, 0], radius: 14.2 mm}]
-        reduction: {method: modes, modes: 3}
-joints:
+""" + _steel_solid("bar", "MESH", "[{at: [0, 0, 0], radius: 14.2 mm}]", "{method: modes, modes: 3}") + """joints:
   root: {type: fixed, parent: world, child: bar}
 solver: {t_end: 0.01 s, output_step: 1e-3 s}
 """

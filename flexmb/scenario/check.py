@@ -76,6 +76,14 @@ class Checker:
             return None
         return value
 
+    def exactly_one(self, path, given, options) -> bool:
+        """Whether exactly one of ``options`` was given (``given``: the keys present among them); else reported."""
+        given = list(given)
+        if len(given) == 1:
+            return True
+        self.err(path, f"expected exactly one of {', '.join(options)}, got {' and '.join(given) if given else 'none'}")
+        return False
+
     def missing(self, path, key):
         self.err(path, f"missing required key '{key}'", key=True)
 

@@ -122,10 +122,7 @@ class BodyChecks(Checker):
         if offset is None:
             return None
         offset = (float(offset[0]), float(offset[1]))
-        shapes = [k for k in m if k != "offset"]
-        if len(shapes) != 1:
-            got = " and ".join(shapes) if shapes else "none"
-            self.err(p, f"expected exactly one of {', '.join(SECTION_KINDS)}, got {got}")
+        if not self.exactly_one(p, [k for k in m if k != "offset"], SECTION_KINDS):
             return None
         if "circle" in m:
             q = p + ("circle",)
@@ -221,9 +218,7 @@ class BodyChecks(Checker):
         m = self.mapping(p, raw, SHAPE_KINDS)
         if m is None:
             return None
-        if len(m) != 1:
-            self.err(p, f"expected exactly one of {', '.join(SHAPE_KINDS)}, got "
-                        f"{' and '.join(m) if m else 'none'}")
+        if not self.exactly_one(p, m, SHAPE_KINDS):
             return None
         if "beam_fe" in m:
             return self.beam_fe(p + ("beam_fe",), m["beam_fe"])
@@ -347,8 +342,7 @@ class BodyChecks(Checker):
         m = self.mapping(p, raw, ("box", "cylinder", "file"))
         if m is None:
             return None
-        if len(m) != 1:
-            self.err(p, f"expected exactly one of box, cylinder, file, got {' and '.join(m) if m else 'none'}")
+        if not self.exactly_one(p, m, ("box", "cylinder", "file")):
             return None
         if "file" in m:
             return self.mesh_file(p + ("file",), m["file"])

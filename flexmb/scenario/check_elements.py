@@ -211,8 +211,7 @@ class ElementChecks(Checker):
         m = self.mapping(p, value, ("harmonic", "table"))
         if m is None:
             return None
-        if len(m) != 1:
-            self.err(p, f"expected one of harmonic, table, got {' and '.join(m) or 'none'}")
+        if not self.exactly_one(p, m, ("harmonic", "table")):
             return None
         if "harmonic" in m:
             q = p + ("harmonic",)

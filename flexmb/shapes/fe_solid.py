@@ -12,9 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ..meshes import (_skfem, box_mesh, boundary_volume, build_mesh, cylinder_mesh, flat_elements,  # noqa: F401
-                      mesh_problem, mesh_volume, nearest_distance, node_positions, read_mesh, signed_volumes,
-                      surface_nodes, symmetric_tensor_mesh, tie_rank, within)
+from ..meshes import _skfem, flat_elements
 
 ELEMENTS = ("linear", "quadratic")
 

@@ -38,20 +38,11 @@ from ..errors import ModelError
 from ..scenario.spec import FESolid, Reduction, SOLID_DIRECTIONS
 from . import SHAPES
 from .base import Coordinate, CoordinateKind, ShapeSet
-from .fe_solid import assemble, build_mesh, field_values, node_positions, surface_nodes, tie_rank, within
+from ..meshes import build_mesh, node_positions, surface_nodes, tie_rank, turn_arms, within
+from .fe_solid import assemble, field_values
 
 PAIR_TOLERANCE = 2e-3
 """Relative frequency split below which two bending modes are taken as one pair of planes."""
-
-
-def _skew_rows(r: np.ndarray) -> np.ndarray:
-    """(k, 3, 3): the matrices of θ ↦ θ × r for arms r (k, 3)."""
-    out = np.zeros((len(r), 3, 3))
-    x, y, z = r[:, 0], r[:, 1], r[:, 2]
-    out[:, 0, 1], out[:, 0, 2] = z, -y
-    out[:, 1, 0], out[:, 1, 2] = -z, x
-    out[:, 2, 0], out[:, 2, 1] = y, -x
-    return out
 
 
 class SolidShapeSet(ShapeSet):
@@ -228,7 +219,7 @@ class SolidShapeSet(ShapeSet):
         for k, (ids, itf) in enumerate(zip(ties, self.spec.interfaces)):
             c0 = len(free) + 6 * k
             arm = self.nodes[:, ids].T - np.asarray(itf.at, float)
-            X = _skew_rows(arm)                                          # u_i = u_P + X_i θ_P
+            X = turn_arms(arm)                                          # u_i = u_P + X_i θ_P
             for a in range(3):
                 rows.append(3 * ids + a)
                 cols.append(np.full(len(ids), c0 + a))
@@ -250,7 +241,7 @@ class SolidShapeSet(ShapeSet):
         c = self.nodes.mean(axis=1)
         R = np.zeros((self.n_nodes, 3, 6))
         R[:, :, :3] = np.eye(3)
-        R[:, :, 3:] = _skew_rows(self.nodes.T - c)                      # u = t + ω × r
+        R[:, :, 3:] = turn_arms(self.nodes.T - c)                      # u = t + ω × r
         R = R.reshape(3 * self.n_nodes, 6)
         comb = np.eye(6)
         Rh = R[self._held]
@@ -266,7 +257,7 @@ class SolidShapeSet(ShapeSet):
         for k, itf in enumerate(self.spec.interfaces):                  # the interface point's (u_P, θ_P)
             c0 = len(self._free) + 6 * k
             Rz[c0:c0 + 3, :3] = np.eye(3)
-            Rz[c0:c0 + 3, 3:] = _skew_rows((np.asarray(itf.at, float) - c)[None])[0]
+            Rz[c0:c0 + 3, 3:] = turn_arms((np.asarray(itf.at, float) - c)[None])[0]
             Rz[c0 + 3:c0 + 6, 3:] = np.eye(3)
         Rz = Rz @ comb
         G = Rz.T @ (self._Mz @ Rz)
@@ -427,7 +418,6 @@ class SolidShapeSet(ShapeSet):
     def _tet_maps(self) -> None:
         from ..meshes import TetLocator
         self._locator = TetLocator(self.mesh)
-        self._tet_a, self._tet_inv, self._size = self._locator.a, self._locator.inv, self._locator.size
 
     def _find(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(element, inside) of body points (n, 3) (``flexmb.meshes.TetLocator``)."""
@@ -437,7 +427,7 @@ class SolidShapeSet(ShapeSet):
         out = np.full(len(points), -1)
         for k, itf in enumerate(self.spec.interfaces):
             d = np.linalg.norm(points - np.asarray(itf.at, float), axis=1)
-            out[(d <= 1e-9 * self._size) & (out < 0)] = k
+            out[(d <= 1e-9 * self._locator.size) & (out < 0)] = k
         return out
 
     def _element_functions(self, cells: np.ndarray, points: np.ndarray):
@@ -445,8 +435,8 @@ class SolidShapeSet(ShapeSet):
         (n, 3) in cells: linear λ_i, or quadratic λ_i (2λ_i − 1) at the vertices and 4 λ_i λ_j at the edges
         (scikit-fem's local order (0,1), (1,2), (0,2), (0,3), (1,3), (2,3); its scalar numbering: vertices, then
         the mesh's edges)."""
-        inv = self._tet_inv[cells]                                      # (n, 3, 3)
-        l123 = np.einsum("nij,nj->ni", inv, points - self._tet_a[cells])
+        inv = self._locator.inv[cells]                                  # (n, 3, 3)
+        l123 = np.einsum("nij,nj->ni", inv, points - self._locator.a[cells])
         lam = np.concatenate([1.0 - l123.sum(axis=1, keepdims=True), l123], axis=1)       # (n, 4)
         glam = np.concatenate([-inv.sum(axis=1, keepdims=True), inv], axis=1)             # (n, 4, 3)
         t = self.mesh.t[:, cells].T

@@ -69,23 +69,22 @@ def integrate(problem, t_out: np.ndarray, *, method: str = "dop853", rtol: float
     nfev = [0]
 
     breakdown = []
+    started = False
 
     def fun(t, y):
         nfev[0] += 1
         try:
             return rhs(t, y)
         except ModelBreakdown as exc:
-            if solver_started[0] == 0:
+            if not started:
                 raise                               # the initial state itself is beyond the model's range
             # a trial stage beyond the range (an explicit step too long for a stiff body): an error estimate
             # this large makes the controller reject the step and shorten it; kept to explain a failure
             breakdown[:] = [exc]
             return np.full(len(y), 1e300)
 
-    solver_started = [0]
-
     solver = DOP853(fun, float(t_out[0]), np.array(y0, float), t_end, rtol=rtol, atol=atol)
-    solver_started[0] = 1
+    started = True
     k = 1           # next output index to fill
     steps = 0
     status, message, t_fail = "complete", "", None
