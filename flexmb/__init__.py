@@ -12,7 +12,14 @@ from __future__ import annotations
 from ._version import __version__  # noqa: F401
 
 from .errors import FlexmbError, ModelError, ScenarioError, SimulationFailed, SolverError  # noqa: F401
-from .results import Results  # noqa: F401
+
+
+def __getattr__(name):
+    """``flexmb.Results``, imported when first asked for (``flexmb --help`` and ``check`` need no results)."""
+    if name == "Results":
+        from .results import Results
+        return Results
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def load(path, overrides=None):

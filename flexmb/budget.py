@@ -89,6 +89,10 @@ class MemoryEstimate:
     largest_body: str = ""
     largest_n_f: int = 0
 
+    def describe(self) -> str:
+        return (f"{_gb(self.total)} ({self.samples} output samples x {self.per_sample} values, {_gb(self.outputs)}; "
+                f"set-up {_gb(self.setup)})")
+
 
 def memory_estimate(scenario) -> MemoryEstimate:
     sv = scenario.solver

@@ -91,8 +91,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_animation_options(run)
     add_debug(run)
 
-    check = verbs.add_parser("check", help="validate a scenario only")
+    check = verbs.add_parser(
+        "check", help="validate a scenario (fast); --build: also build the model",
+        description="Validate the file (keys, units, values, references; the run's memory estimated) in a "
+                    "fraction of a second. With --build, also do what a run does before it integrates: build "
+                    "the model, make the initial state consistent and estimate the work.")
     check.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
+    check.add_argument("--build", action="store_true",
+                       help="also build the model, make the initial state consistent and estimate the work")
     add_set(check)
     add_debug(check)
 
@@ -199,16 +205,24 @@ def _elastic_count(scenario) -> int:
 
 
 def _check(args) -> int:
-    """Validate the file, build the model and make the initial state consistent (what a run does
-    before it integrates): every bad input a run would refuse is refused here."""
+    """Validate the file and estimate the run's memory (no model: numpy and the scenario modules only, so it
+    starts in a fraction of a second); with ``--build`` also do what a run does before it integrates (build
+    the model, make the initial state consistent, estimate the work): every bad input a run would refuse is
+    then refused here."""
     sc = load_scenario(args.scenario, list(args.overrides))
-    _, _, rep, _, method, work = importlib.import_module("flexmb.engine").preflight(sc)
     counts = [(len(sc.bodies), "body", "bodies"), (len(sc.joints), "joint", "joints")]
     counts += [(len(getattr(sc, k, {}) or {}), one, many) for k, one, many in
                (("constraints", "constraint", "constraints"), ("forces", "force element", "force elements"))
                if getattr(sc, k, {})]
     counts.append((_elastic_count(sc), "elastic coordinate", "elastic coordinates"))
-    print(f"OK: {sc.name} (" + ", ".join(f"{n} {one if n == 1 else many}" for n, one, many in counts) + ")")
+    what = "(" + ", ".join(f"{n} {one if n == 1 else many}" for n, one, many in counts) + ")"
+    if not args.build:
+        memory = importlib.import_module("flexmb.budget").check_memory(sc)
+        print(f"OK: {sc.name} {what}: valid")
+        print(f"estimated memory: {memory.describe()}; 'flexmb check --build' also builds the model")
+        return EXIT_OK
+    _, _, rep, _, method, work = importlib.import_module("flexmb.engine").preflight(sc)
+    print(f"OK: {sc.name} {what}")
     if rep is not None and rep.position_change + rep.velocity_change > 0:
         print(rep.describe())
     print(f"estimated work ({method}): {work.describe()}")

@@ -3,6 +3,13 @@
 This is the only module of flexmb that uses ``pint``. Everything past the scenario loader
 sees SI floats and numpy arrays.
 
+pint takes about half a second to import and build its registry, longer than the rest of ``flexmb check``.
+The units scenarios use most (SI with its prefixes, rpm, degrees, inches, pounds, ...) are therefore read by
+a small table of their own (``_UNITS``: each unit's SI factor, its exponents of length, mass, time and angle,
+and whether it is a hertz); products, quotients and integer powers of them (``N*s/m``, ``kg m^2``, ``1/s``)
+are combined here, and pint is imported only for anything else. Every entry and the combination rule are
+tested against pint itself (tests/test_scenario.py: the same SI value to 4e-16, the same refusals).
+
 A raw value is a number (already SI: bare numbers are SI) or a string such as
 ``"2250 rpm"``, ``"0.005 in"``, ``"12 1/s"``, ``"2.07e11 Pa"`` or ``"1e-9"`` (PyYAML reads
 ``1e-9`` as a string, so number-only strings are accepted too).
@@ -27,21 +34,26 @@ from enum import StrEnum
 from functools import lru_cache
 
 import numpy as np
-import pint
 
 __all__ = ["Kind", "ureg", "to_si", "vector_to_si", "expected", "show_value"]
 
-def _registry() -> pint.UnitRegistry:
-    """pint's default registry, its parsed definitions cached in the user's cache folder (pint's
-    ``cache_folder=':auto:'``: 0.03 s instead of 0.2 s at start-up); without a writable cache, uncached."""
+
+@lru_cache(maxsize=1)
+def registry():
+    """The one pint registry of flexmb (built on first use): pint's default registry, its parsed definitions
+    cached in the user's cache folder (pint's ``cache_folder=':auto:'``: 0.03 s instead of 0.2 s to build);
+    without a writable cache, uncached."""
+    import pint
     try:
         return pint.UnitRegistry(cache_folder=":auto:")
     except Exception:             # no cache folder (read-only home, missing cache backend)
         return pint.UnitRegistry()
 
 
-ureg = _registry()
-"""The one pint registry of flexmb."""
+def __getattr__(name):            # ``flexmb.units.ureg``: the registry, imported when first asked for
+    if name == "ureg":
+        return registry()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 TWO_PI = 2.0 * math.pi
 
@@ -108,6 +120,98 @@ _KINDS: dict[Kind, _KindInfo] = {
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*\Z", re.S)
 
 
+# --------------------------------------------------------------------------- the common units without pint
+_PI = math.pi
+
+
+def _table() -> dict:
+    """name -> (SI factor, exponents (length, mass, time, angle), is a hertz); the radian counts 1 (as in pint,
+    which treats it as dimensionless but keeps it in the unit)."""
+    L, M, T, A, F = (1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1), (1, 1, -2, 0)
+    P, HZ = (-1, 1, -2, 0), (0, 0, -1, 0)
+    t: dict = {}
+
+    def put(names, factor, dims, hertz=False):
+        for n in names.split():
+            t[n] = (factor, dims, hertz)
+
+    put("m meter metre", 1.0, L)
+    put("mm millimeter", 1e-3, L), put("cm centimeter", 1e-2, L), put("km kilometer", 1e3, L)
+    put("um \u00b5m \u03bcm micrometer", 1e-6, L), put("nm", 1e-9, L)
+    put("in inch", 0.0254, L), put("ft foot", 12 * 0.0254, L)
+    put("s second", 1.0, T), put("ms millisecond", 1e-3, T), put("us \u00b5s \u03bcs", 1e-6, T)
+    put("min minute", 60.0, T), put("h hr hour", 3600.0, T)
+    put("kg kilogram", 1.0, M), put("g gram", 1e-3, M), put("mg", 1e-6, M), put("t tonne", 1e3, M)
+    put("lb pound", 0.45359237, M)
+    put("rad radian", 1.0, A), put("mrad", 1e-3, A), put("deg degree", _PI / 180, A)
+    put("turn revolution cycle", 2 * _PI, A)
+    put("rpm", 2 * _PI / 60, (0, 0, -1, 1)), put("rps", 2 * _PI, (0, 0, -1, 1))
+    put("Hz hertz", 1.0, HZ, True), put("kHz", 1e3, HZ, True), put("MHz", 1e6, HZ, True)
+    put("N newton", 1.0, F), put("mN", 1e-3, F), put("kN", 1e3, F), put("MN", 1e6, F)
+    put("Pa pascal", 1.0, P), put("kPa", 1e3, P), put("MPa", 1e6, P), put("GPa", 1e9, P), put("bar", 1e5, P)
+    put("J joule", 1.0, (2, 1, -2, 0)), put("W watt", 1.0, (2, 1, -3, 0))
+    return t
+
+
+_UNITS = _table()
+_FACTOR = re.compile(r"\s*([A-Za-z\u00b5\u03bc]+|1(?=\s*/))(?:\s*(?:\^|\*\*)\s*([+-]?\d+))?")
+_OP = re.compile(r"\s*(\*(?!\*)|/)|\s+(?=[A-Za-z\u00b5\u03bc])")
+
+
+@lru_cache(maxsize=256)
+def _fast_unit(text: str):
+    """(SI factor, (length, mass, time, angle) exponents, hertz) of a product/quotient of table units with
+    integer powers, e.g. ``'N*m*s/rad'``, ``'kg m^2'``, ``'1/s'``; None for anything else (pint reads it).
+    Each operator applies to the factor after it (pint's left-to-right reading: ``a/b*c`` = a c / b)."""
+    factor, dims, hertz, pos, sign = 1.0, [0, 0, 0, 0], False, 0, 1
+    while True:
+        m = _FACTOR.match(text, pos)
+        if m is None:
+            return None
+        name, power = m.group(1), int(m.group(2) or 1)
+        if name != "1":
+            if name not in _UNITS:
+                return None
+            f, d, hz = _UNITS[name]
+            factor *= f ** (sign * power)
+            for i in range(4):
+                dims[i] += sign * power * d[i]
+            hertz = hertz or hz
+        pos = m.end()
+        if text[pos:].strip() == "":
+            return factor, tuple(dims), hertz
+        op = _OP.match(text, pos)
+        if op is None:
+            return None
+        sign = -1 if op.group(1) == "/" else 1
+        pos = op.end()
+
+
+def _fast_si(magnitude: float, unit_text: str, kind: "Kind"):
+    """The SI value by the table (the same rules as the pint path below), or None where the table cannot
+    read the unit; raises ``_Refused`` where the unit is read but not of the kind."""
+    unit = _fast_unit(unit_text)
+    if unit is None:
+        return None
+    factor, dims, hertz = unit
+    want = _KIND_DIMS[kind]
+    if dims[:3] != want:
+        raise _Refused
+    angle = dims[3] != 0
+    v = magnitude * factor
+    if kind is Kind.DIMENSIONLESS and angle:
+        raise _Refused                                     # an angle where a plain number is meant
+    if kind is Kind.ANGULAR_SPEED and not angle and hertz:
+        return v * TWO_PI                                  # cycles per second
+    if kind is Kind.FREQUENCY and angle:
+        return v / TWO_PI
+    return v
+
+
+class _Refused(Exception):
+    pass
+
+
 def _article(words: str) -> str:
     return ("an " if words[:1].lower() in "aeiou" else "a ") + words
 
@@ -140,10 +244,14 @@ def show_value(value) -> str:
     return f"'{text}'"
 
 
+_KIND_DIMS = {k: (_fast_unit(i.si_unit)[1][:3] if i.si_unit else (0, 0, 0)) for k, i in _KINDS.items()}
+
+
 @lru_cache(maxsize=256)
 def _unit_quantity(text: str):
     """Parse a unit expression (``'rpm'``, ``'kg/m^3'``, ``'1/s'``) to a pint Quantity of
     magnitude 1, or None if it is not a unit."""
+    ureg = registry()
     try:
         q = ureg.parse_expression(text)
     except Exception:  # pint raises many kinds (UndefinedUnitError, TokenError, ...)
@@ -156,7 +264,7 @@ def _unit_quantity(text: str):
 def _has_angle(q) -> bool:
     """True if the unit involves an angle (rad, deg, turn, rpm, ...); pint keeps the radian
     in the root units although it counts it as dimensionless."""
-    _, root = ureg.get_root_units(q.units)
+    _, root = registry().get_root_units(q.units)
     return "radian" in str(root)
 
 
@@ -180,7 +288,6 @@ def to_si(value, kind: Kind | str) -> float:
         With the message ``expected a <kind> (e.g. '<example>'), got '<value>'``.
     """
     kind = Kind(kind)
-    info = _KINDS[kind]
 
     def fail():
         return ValueError(f"expected {expected(kind)}, got {show_value(value)}")
@@ -202,6 +309,21 @@ def to_si(value, kind: Kind | str) -> float:
         if not math.isfinite(magnitude):
             raise fail()
         return magnitude
+    try:
+        si = _fast_si(magnitude, unit_text, kind)
+    except _Refused:
+        raise fail() from None
+    if si is None:
+        si = _pint_si(magnitude, unit_text, kind, fail)
+    if not math.isfinite(si):
+        raise fail()
+    return si
+
+
+def _pint_si(magnitude: float, unit_text: str, kind: Kind, fail) -> float:
+    """The SI value of ``magnitude unit_text`` by pint (any unit pint knows); ``fail()`` is the error."""
+    import pint
+    info = _KINDS[kind]
     unit = _unit_quantity(unit_text)
     if unit is None:
         raise fail()
@@ -235,10 +357,7 @@ def to_si(value, kind: Kind | str) -> float:
                 si = q.to(info.si_unit).magnitude
     except pint.PintError:
         raise fail() from None
-    si = float(si)
-    if not math.isfinite(si):
-        raise fail()
-    return si
+    return float(si)
 
 
 def vector_to_si(value, kind: Kind | str, n: int = 3) -> np.ndarray:

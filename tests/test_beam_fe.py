@@ -260,7 +260,7 @@ def test_good_beam_fe_input_checks(tmp_path, capsys):
         text = text.replace(k, v)
     p = tmp_path / "fe.yaml"
     p.write_text(text)
-    assert cli.main(["check", str(p)]) == 0, capsys.readouterr().err
+    assert cli.main(["check", "--build", str(p)]) == 0, capsys.readouterr().err
 
 
 FREE = ROOT / "tests" / "data" / "free_fe.yaml"
@@ -269,7 +269,7 @@ FREE = ROOT / "tests" / "data" / "free_fe.yaml"
 def test_free_floating_fe_body_needs_its_rigid_motions_held(capsys):
     """A free-flying FE tube whose reduction keeps its rigid translation and tilt (no supports) repeats its free
     frame's motion: refused before the run (exit 2, one line naming the coordinates and the key to fix)."""
-    code = cli.main(["check", str(FREE)])
+    code = cli.main(["check", "--build", str(FREE)])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1, err
     assert re.search(r"free_fe\.yaml:\d+:\d+: bodies\.tube\.shapes\.beam_fe\.supports: expected supports holding the "

@@ -33,7 +33,10 @@ def test_runs_that_cannot_fit_or_finish_are_refused_before_they_start(tmp_path, 
     second, one line, nothing written; ``flexmb check`` refuses them the same way."""
     import re
     extra = ["--set", "solver.method=dop853"] if "3e-5 m" in override else []     # exact would not take long
-    for verb in (["run", MAIN, "--out", str(tmp_path / "out"), "--quiet"], ["check", MAIN]):
+    verbs = [["run", MAIN, "--out", str(tmp_path / "out"), "--quiet"], ["check", "--build", MAIN]]
+    if "length" not in override:        # memory is estimated from the file alone: the plain check refuses it too
+        verbs.append(["check", MAIN])
+    for verb in verbs:
         code = cli.main(verb + ["--set", override] + extra)
         err = capsys.readouterr().err.strip()
         assert code == 2 and len(err.splitlines()) == 1, err

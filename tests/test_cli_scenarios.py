@@ -58,8 +58,32 @@ def _kinds(path):
 
 
 def test_check_verb_on_the_main_job(capsys):
+    """Plain ``check`` validates and estimates the memory; ``--build`` also builds the model and estimates the
+    work (exact propagation here)."""
     assert cli.main(["check", str(REPO / "scenarios" / "shaft_base.yaml")]) == 0
-    assert capsys.readouterr().out.startswith("OK: shaft_base (1 body, 2 joints, 5 elastic coordinates)")
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "OK: shaft_base (1 body, 2 joints, 5 elastic coordinates): valid"
+    assert out[1].startswith("estimated memory: ") and "5002 output samples x 68 values" in out[1]
+    assert cli.main(["check", "--build", str(REPO / "scenarios" / "shaft_base.yaml")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "OK: shaft_base (1 body, 2 joints, 5 elastic coordinates)"
+    assert out[-1].startswith("estimated work (exact): ")
+
+
+def test_plain_check_imports_no_model_code():
+    """``flexmb check`` reads the file without Pinocchio, scipy or pint (what makes it start in a fraction of a
+    second); ``--build`` needs them. The imports are the measurable cause; the time itself is measured in
+    benchmarks/bench_startup.py, not here."""
+    import subprocess
+    import sys
+    code = ("import sys; from flexmb import cli; cli.main(sys.argv[1:]); "
+            "print(sorted(m for m in ('pinocchio', 'scipy', 'pint', 'h5py', 'matplotlib') if m in sys.modules))")
+    main = str(REPO / "scenarios" / "shaft_base.yaml")
+    plain = subprocess.run([sys.executable, "-c", code, "check", main], capture_output=True, text=True, check=True)
+    assert plain.stdout.splitlines()[-1] == "[]", plain.stdout
+    built = subprocess.run([sys.executable, "-c", code, "check", "--build", main], capture_output=True, text=True,
+                           check=True)
+    assert "'pinocchio'" in built.stdout.splitlines()[-1], built.stdout
 
 
 GOOD = """name: t

@@ -32,7 +32,7 @@ solver: {t_end: 0.01 s, output_step: 1e-3 s}
 def _run(tmp_path, extra, capsys, verb="check", base=BASE):
     p = tmp_path / "mb.yaml"
     p.write_text(base.replace("EXTRA", extra))
-    code = cli.main([verb, str(p)] + (["--out", str(tmp_path / "out"), "--quiet"] if verb == "run" else []))
+    code = cli.main([verb, str(p)] + (["--out", str(tmp_path / "out"), "--quiet"] if verb == "run" else ["--build"]))
     err = capsys.readouterr().err.strip()
     return code, err, str(p)
 

@@ -6,6 +6,7 @@ text (``_line_of``) so that editing a fixture's comments does not silently break
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +19,7 @@ from flexmb.scenario.spec import BodyKind, FreeJointInitial, JointType, ScalarJo
 from flexmb.units import Kind, to_si, vector_to_si
 
 DATA = Path(__file__).parent / "data" / "scenario"
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 RPM = 2.0 * math.pi / 60.0
 
 
@@ -105,6 +107,58 @@ def test_vector_to_si():
         vector_to_si([0, "3 kg", 0], Kind.VELOCITY)
     with pytest.raises(ValueError, match="expected a list of 3 values"):
         vector_to_si([0, 1], Kind.VELOCITY)
+
+
+_COMPOUND = ["N*s/m", "N s/m", "N*m*s/rad", "N*m/rad", "kg m^2", "kg*m**2", "kg/m^3", "1/s", "1 / s", "m/s^2",
+             "m/s**2", "km/h", "rad/s", "deg/s", "mm/s", "kN/mm", "N/mm", "lb*in^2", "g/cm^3", "m^-1", "s^-1", "Hz*s",
+             "rad*Hz", "rpm/s", "kN*m", "kg m/s^2", "m/s/s", "N/m/s", "rad/rad", "m^2/m", "MPa*s", "W/rad", "J/rad",
+             "1/min", "in/s", "ft/s^2", "t*m^2", "lb/in^3", "kg*mm^2", "N*m*s", "m*rad", "m 3", "m3", "kg m^", "1",
+             "1 kg", "/s", "m//s", "s*", "meter/second"]
+
+
+def test_common_units_without_pint_equal_pint():
+    """The table of common units (read without importing pint) against pint itself: every table unit and
+    products, quotients and powers of them, in every kind, give the same SI value (4e-16 relative: pint
+    composes some factors, e.g. the foot as 12 inches, with one rounding more or less) or are refused by both.
+    Strings the table does not read go to pint (checked: the same function answers)."""
+    from flexmb import units
+    seen = 0
+    for text in [*units._UNITS, *_COMPOUND]:
+        for kind in Kind:
+            def fail():
+                return ValueError("refused")
+            try:
+                fast = units._fast_si(1.7, text, kind)
+            except units._Refused:
+                fast = "refused"
+            try:
+                ref = units._pint_si(1.7, text, kind, fail)
+            except ValueError:
+                ref = "refused"
+            if fast is None:                        # not in the table: to_si asks pint
+                assert units._fast_unit(text) is None, text
+                continue
+            seen += 1
+            if ref == "refused" or fast == "refused":
+                assert fast == ref, (text, kind, fast, ref)
+            else:
+                assert fast == pytest.approx(ref, rel=4e-16, abs=0.0), (text, kind, fast, ref)
+    assert seen > 2000                              # most of the corpus is read by the table
+    for text in ("m 3", "m3", "kg m^", "1", "/s", "m//s", "s*", "1 kg"):
+        assert units._fast_unit(text) is None, text  # left to pint (and refused there or read its way)
+
+
+def test_check_imports_no_pint():
+    """Loading the main job reads its units without importing pint (the start-up cost of ``flexmb check``);
+    an unusual unit still works, through pint."""
+    import subprocess
+    code = ("import sys; from flexmb.scenario import load_scenario; load_scenario(sys.argv[1], []); "
+            "print('pint' in sys.modules, 'scipy' in sys.modules, 'pinocchio' in sys.modules); "
+            "from flexmb.units import to_si; print(to_si('3 yard', 'length'), 'pint' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code, str(SCENARIOS / "shaft_base.yaml")], capture_output=True,
+                         text=True, check=True).stdout.split()
+    assert out[:3] == ["False", "False", "False"], out
+    assert float(out[3]) == pytest.approx(3 * 0.9144, rel=1e-12) and out[4] == "True"
 
 
 # --------------------------------------------------------------------------- good scenarios

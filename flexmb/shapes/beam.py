@@ -24,7 +24,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..errors import ModelError
 from ..quadrature import line_rule, section_radii, volume_rule
@@ -86,6 +85,7 @@ def beta_length(boundary, n: int) -> float:
     x0 = asymptote(n)
     if 2.0 * math.exp(-x0) <= 0.5 * _EPS * x0:
         return x0
+    from scipy.optimize import brentq     # here, not at import: `flexmb check` reads no scipy
     return brentq(f, x0 - 0.5, x0 + 0.5, xtol=1e-300, rtol=4 * _EPS, maxiter=200)
 
 
@@ -155,6 +155,7 @@ def _extreme(f, df, length: float, n: int) -> tuple[float, float]:
     within 10 % of the largest sample; each is refined by Brent's method on a sign change of
     ``df`` in the neighbouring sample intervals (endpoints are candidates as they are).
     """
+    from scipy.optimize import brentq
     xs = np.linspace(0.0, length, 64 * (n + 2) + 1)
     a = np.abs(f(xs))
     padded = np.concatenate([[-1.0], a, [-1.0]])
