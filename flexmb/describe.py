@@ -58,10 +58,17 @@ def small_deflection_warnings(model, results) -> list[str]:
         pick = np.unique(np.linspace(0, len(S) - 1, min(len(S), 400)).astype(int))
         Sp = S[pick].reshape(-1, b.n_f)                             # (3 n_p, n_f)
         q = np.asarray(br.q_f, float)
-        with np.errstate(over="ignore", invalid="ignore"):
-            d = np.sqrt(((q @ Sp.T).reshape(len(t), len(pick), 3) ** 2).sum(-1)).max(axis=1)
-        d = np.where(np.isfinite(d), d, np.inf)
         L = b.spec.length or br.length
+        # |S(P) q| <= |S(P)|_F |q|: only the samples whose bound passes the limit are computed point by point
+        # (a run in the small-deflection range costs one norm per sample, not 3 n_p n_f products)
+        with np.errstate(over="ignore", invalid="ignore"):
+            bound = np.sqrt((S[pick] ** 2).sum(axis=(1, 2)).max()) * np.sqrt((q ** 2).sum(axis=1))
+        d = np.where(np.isfinite(bound), bound, np.inf)
+        near = np.flatnonzero(~(bound <= SMALL_DEFLECTION * L))
+        if near.size:
+            with np.errstate(over="ignore", invalid="ignore"):
+                d[near] = np.sqrt(((q[near] @ Sp.T).reshape(near.size, len(pick), 3) ** 2).sum(-1)).max(axis=1)
+            d[near] = np.where(np.isfinite(d[near]), d[near], np.inf)
         k = int(np.argmax(d))
         if d[k] > SMALL_DEFLECTION * L:
             first = int(np.argmax(d > SMALL_DEFLECTION * L))
