@@ -105,9 +105,9 @@ class FFRInvariants:
         mass = float(rw.sum())
         c0 = rw @ u0
         J0 = (u0 * rw[:, None]).T @ u0
-        Sbar = np.einsum("p,pia->ia", rw, S)
-        h0 = np.einsum("pia,pj->ija", S * rw[:, None, None], u0)
+        Sbar = (rw @ S.reshape(len(rw), 3 * n_f)).reshape(3, n_f)
         Sw = (S * rw[:, None, None]).reshape(len(rw), 3 * n_f)
+        h0 = (Sw.T @ u0).reshape(3, n_f, 3).transpose(0, 2, 1)          # h0[i, j, a] = ∫ρ S_ia ū_j
         H = (Sw.T @ S.reshape(len(rw), 3 * n_f)).reshape(3, n_f, 3, n_f).transpose(0, 2, 1, 3)
         H = 0.5 * (H + H.transpose(1, 0, 3, 2))                       # exact symmetry H[i,j] = H[j,i]^T
         m_ff = H[0, 0] + H[1, 1] + H[2, 2]
@@ -243,8 +243,8 @@ class FFRBody(LinearFormBody):
         self.D = self.gamma * inv.k_ff + self.beta * inv.m_ff
         H, h0 = inv.H, inv.h0
         # G[k] = ∫ρ Sᵀ ẽ_k S (skew, n_f x n_f) and g0[k] = ∫ρ Sᵀ ẽ_k ū0 (n_f): Coriolis and Euler terms
-        self.G = np.einsum("kij,ijab->kab", SKEW_BASIS, H)
-        self.g0 = np.einsum("kij,ija->ka", SKEW_BASIS, h0)
+        self.G = (SKEW_BASIS.reshape(3, 9) @ H.reshape(9, -1)).reshape(3, n, n)
+        self.g0 = (SKEW_BASIS.reshape(3, 9) @ h0.reshape(9, -1)).reshape(3, n)
         self._build_linear_form()
         self._build_fast()
 

@@ -136,10 +136,10 @@ def tilt_work(psi: np.ndarray, s: np.ndarray, mass_weights: np.ndarray, fields: 
     w = np.asarray(mass_weights, float)
     fields = np.asarray(fields, float)
     n_p, _, n_f = psi.shape
-    ps = np.einsum("pia,pi->pa", psi, s) * w[:, None]               # ρ dV ψ_a·s   (n_p, n_f)
-    pf = np.einsum("pia,fpi->fpa", psi, fields)                     # F·ψ_b        (n_fields, n_p, n_f)
+    ps = np.matmul(s[:, None, :], psi)[:, 0] * w[:, None]           # ρ dV ψ_a·s   (n_p, n_f)
+    pf = np.matmul(fields[:, :, None, :], psi[None])[:, :, 0]        # F·ψ_b        (n_fields, n_p, n_f)
     X = np.matmul(ps.T[None], pf)                                   # ∫ (ψ_a·s)(F·ψ_b), batched over fields
-    wf = np.einsum("fpi,pi->fp", fields, s) * w[None, :]            # ρ dV F·s     (n_fields, n_p)
+    wf = (fields * s[None]).sum(axis=-1) * w[None, :]               # ρ dV F·s     (n_fields, n_p)
     for i in range(3):                                              # ∫ (F·s)(ψ_a·ψ_b) subtracted, per axis
         c = np.flatnonzero(np.abs(psi[:, i, :]).max(axis=0) > 0)   # over the coordinates that turn about it
         if c.size:

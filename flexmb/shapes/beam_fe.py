@@ -235,11 +235,13 @@ class BeamFEShapeSet(ShapeSet):
         for e in range(len(self.elements)):
             sel = self._elem == e
             P = self._P[sel]
-            me = np.einsum("p,pia,pib->ab", mw[sel], P, P)
+            Pf = P.reshape(-1, P.shape[2])
+            me = (Pf * np.repeat(mw[sel], 3)[:, None]).T @ Pf                 # Σ_p m_p P_pᵀ P_p
             d = self._dofs[e]
             M[np.ix_(d, d)] += me
         for _, m, d, P, _, _ in self._disk_fields(balanced):
-            M[np.ix_(d, d)] += np.einsum("p,pia,pib->ab", m, P, P)
+            Pf = P.reshape(-1, P.shape[2])
+            M[np.ix_(d, d)] += (Pf * np.repeat(m, 3)[:, None]).T @ Pf
         return 0.5 * (M + M.T)
 
     def _locate(self, x) -> tuple[np.ndarray, np.ndarray]:
@@ -390,15 +392,15 @@ class BeamFEShapeSet(ShapeSet):
         unbalance), each with its shape matrix. Also keeps, for ``second_order_work``, each point's section
         rotation per coordinate and its arm from the centre of the part that turns."""
         B = self.basis[self._dofs[self._elem]]                            # (n_p, 12, n_f)
-        S = np.einsum("pia,paf->pif", self._P, B)
-        psi = [np.einsum("pja,paf->pjf", self._N[:, 3:6], B)]
+        S = np.matmul(self._P, B)                                         # (n_p, 3, n_f)
+        psi = [np.matmul(self._N[:, 3:6], B)]
         arm = np.zeros_like(self._pts)
         arm[:, 1:] = self._pts[:, 1:]
         pts, mw, Ss, arms = [self._pts], [float(density) * self._wts], [S], [arm]
         for p, m, d, P, N, rel in self._disk_fields(balanced=False):
             pts.append(p)
             mw.append(m)
-            Ss.append(np.einsum("pia,af->pif", P, self.basis[d]))
+            Ss.append(np.matmul(P, self.basis[d]))
             psi.append(np.broadcast_to(N[3:6] @ self.basis[d], (len(p), 3, self.n_f)))
             arms.append(rel)
         self._rule = (np.concatenate(pts), np.concatenate(psi), np.concatenate(arms))
@@ -446,7 +448,7 @@ class BeamFEShapeSet(ShapeSet):
             sel = e == k
             _, h, _, _, py, pz = self.elements[k]
             N[sel] = element_field(xi[sel], h, py, pz)
-        F = np.einsum("pja,paf->pjf", N, self.basis[self._dofs[e]])
+        F = np.matmul(N, self.basis[self._dofs[e]])
         yz = p[:, 1:].copy()
         return F, yz, x, p[:, 0]
 
