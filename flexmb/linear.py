@@ -104,6 +104,7 @@ class Linearizer:
         self.elements = [e for e in model.elements if e.markers]
         self._element_cache = {}
         self._solved = {}
+        self._batch, self._batch_index = None, {}      # ``prefetch``'s eigenvalues of many speeds
         self.flex = [b for b in model.bodies if b.n_f]
         if not self.flex:
             raise ModelError("modes needs at least one flexible body")
@@ -503,8 +504,61 @@ class Linearizer:
         gyro = self._gyroscopic_eigvals(np.array(todo)) if self._gyro is not None else None
         A0, A1, A2 = blocks[0]
         ev.insert(0, gyro if gyro is not None else np.linalg.eigvals(A0[None] + v * (A1[None] + v * A2[None])))
-        for k, x in enumerate(todo):
-            self._remember(("complex", x), self._complex_result(ev[0][k], ev[1][k], split[2], True))
+        self._batch = (np.array(todo), ev[0], ev[1])
+        self._batch_index = {x: k for k, x in enumerate(todo)}      # ``eigen`` reads a speed's row on demand
+
+    def eigen_batch(self, speeds: np.ndarray):
+        """``eigen``'s (s, σ, bending) of every speed at once, (n_speeds, 2 n) each (bending (1, 2 n)), from
+        ``prefetch``'s batch (an axisymmetric rotor in its complex whirl coordinate), or None where the batch does
+        not hold them all. The same operations as ``_complex_result``, per row."""
+        if self._batch is None:
+            return None
+        _, sc, sa = self._batch
+        try:
+            idx = np.array([self._batch_index[x] for x in map(float, speeds)], int)
+        except KeyError:
+            return None
+        sc, sa = sc[idx], sa[idx]
+        big = np.maximum(1.0, np.abs(sc).max(axis=1, initial=0.0))[:, None]
+        sig = np.sign(np.where(np.abs(sc.imag) > 1e-12 * big, sc.imag, 0.0))
+        s = np.concatenate([sc, np.conj(sc), sa], axis=1)
+        sigma = np.concatenate([sig, sig, np.zeros(sa.shape)], axis=1)
+        bending = np.concatenate([np.ones(2 * sc.shape[1], bool), np.zeros(sa.shape[1], bool)])[None]
+        return s, sigma, bending
+
+    def rows(self, speeds: np.ndarray, frame: str):
+        """``_row`` of every speed at once (``eigen_batch``), or None: (F, G, whirl, kinds, planes), each
+        (n_speeds, m), padded with NaN / ''. The same operations as ``_row``, per row."""
+        batch = self.eigen_batch(speeds)
+        if batch is None:
+            return None
+        s, sigma, bending = batch
+        n_c, n_a = int(bending.sum()) // 2, s.shape[1] - int(bending.sum())
+        w = np.asarray(speeds, float)[:, None]
+        keep = s.imag >= -1e-9 * np.maximum(1.0, np.abs(s).max(axis=1, initial=0.0))[:, None]
+        f = np.abs(s.imag)
+        direction = sigma
+        if frame == "inertial":                                      # rows at a speed: the inertial whirl
+            turning = w != 0.0
+            direction = np.where(turning, np.where(bending, np.sign(sigma * f + w), 0.0), sigma)
+            f = np.where(turning & bending, np.abs(sigma * f + w), f)
+        f = np.where(keep, f, np.inf)                                # dropped modes sort last, then are cut
+        real = np.where(keep, s.real, np.inf)
+        order = np.lexsort((real, f), axis=-1)
+        take = np.take_along_axis
+        n_keep = keep.sum(axis=1)
+        m = int(n_keep.max(initial=0))
+        valid = np.arange(m)[None] < n_keep[:, None]
+        F = np.where(valid, take(f, order, 1)[:, :m], np.nan)
+        G = np.where(valid, take(real, order, 1)[:, :m], np.nan)
+        d = take(direction, order, 1)[:, :m]
+        whirl = np.where(valid & (d > 0), "forward", np.where(valid & (d < 0), "backward", "")).astype(object)
+        kinds = np.array(["lateral"] * (2 * n_c) + ["axial"] * n_a, object)
+        if n_a:
+            k_other = set(self._clabels[0][self._split[2]])
+            kinds[2 * n_c:] = "torsional" if k_other == {"torsional"} else "axial"
+        K = np.where(valid, kinds[order][:, :m], "").astype(object)
+        return F, G, whirl, K, np.full(F.shape, "", dtype=object)
 
     def _state_polynomials(self):
         """[(A0, A1, A2)] for the complex whirl block and the other coordinates' block: the first-order state
@@ -682,7 +736,9 @@ class Linearizer:
             key = ("complex", float(speed))
             hit = self._solved.get(key)
             if hit is None:
-                hit = self._remember(key, self._eigen_complex(speed, split, True))
+                k = self._batch_index.get(float(speed))
+                hit = self._remember(key, self._eigen_complex(speed, split, True) if k is None else
+                                     self._complex_result(self._batch[1][k], self._batch[2][k], split[2], True))
             return hit if labels else hit[:3]
         return self._eigen_vectors(("general", float(speed)), self.linear_model, speed, labels)
 
@@ -722,6 +778,13 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
                          f"can be analysed; got speeds up to {float(np.abs(speeds).max()):g} rad/s")
     eps = 1e-9 * max(float(np.abs(speeds).max()), 1.0)
     lin.prefetch(np.concatenate([speeds, [eps]]))
+    batch = None if frame == "inertial" and lin.anisotropic else lin.rows(np.concatenate([speeds, [eps]]), frame)
+    if batch is not None:                       # every speed at once (axisymmetric rotor, complex whirl block)
+        m = int((~np.isnan(batch[0][:-1])).sum(axis=1).max(initial=0))
+        F, G, Wh, kinds, planes = (X[:-1, :m] for X in batch)
+        if lin._iv is not None and not lin.transverse:
+            Wh[speeds == 0.0] = batch[2][-1, :m]  # y/z pairs are degenerate at rest: whirl senses from a tiny speed
+        return _campbell(lin, frame, speeds, F, G, Wh, kinds, planes, label)
     rows = []
     for w in speeds:
         row = _row(lin, float(w), frame)
@@ -737,7 +800,10 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
     for i, row in enumerate(rows):
         for X, r in zip(cols, row):
             X[i, :len(r)] = r
-    F, G, Wh, kinds, planes = cols
+    return _campbell(lin, frame, speeds, *cols, label)
+
+
+def _campbell(lin, frame, speeds, F, G, Wh, kinds, planes, label) -> Campbell:
     camp = Campbell(frame, speeds, F, G, Wh, joint=lin.joint or "", label=label, kinds=kinds, planes=planes,
                     transverse=lin.transverse, notes=sorted(lin.notes))
     camp.critical_speeds = critical_speeds(lin, speeds) if lin._yz_pairs().size and not lin.transverse else []
@@ -786,7 +852,16 @@ def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
     if len(speeds) < 2:
         return out
     speeds = np.where(speeds == 0.0, 1e-9 * max(float(np.abs(speeds).max()), 1.0), speeds)
-    grid = [forward(w) - w for w in speeds]
+    batch = None if fixed else lin.eigen_batch(speeds)
+    if batch is None:
+        grid = [forward(w) - w for w in speeds]
+    else:                                  # ``forward`` of every grid speed at once
+        s, sigma, bending = batch
+        a, w = np.abs(s.imag), speeds[:, None]
+        f = np.where((s.imag >= 0) & bending & (np.sign(sigma * a + w) > 0), np.abs(sigma * a + w), np.inf)
+        f.sort(axis=1)
+        count = np.isfinite(f).sum(axis=1)
+        grid = [f[i, :count[i]] - speeds[i] for i in range(len(speeds))]
     k_max = min(len(g) for g in grid)
     for k in range(k_max):
         for i in range(len(speeds) - 1):

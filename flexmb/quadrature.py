@@ -24,6 +24,7 @@ the zero first moments and product moment, and I_y, I_z exactly (odd moments van
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -85,6 +86,15 @@ def line_segments(length: float, max_wavenumber: float) -> int:
     return max(1, math.ceil(float(max_wavenumber) * float(length) / OMEGA_SEGMENT))
 
 
+@functools.lru_cache(maxsize=64)
+def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre abscissae and weights on [−1, 1] (numpy's ``leggauss``), computed once per n (read-only)."""
+    t, w = np.polynomial.legendre.leggauss(n)
+    t.setflags(write=False)
+    w.setflags(write=False)
+    return t, w
+
+
 def line_rule(length: float, max_wavenumber: float) -> tuple[np.ndarray, np.ndarray]:
     """Composite Gauss-Legendre rule on ``[0, length]``.
 
@@ -113,7 +123,7 @@ def line_rule(length: float, max_wavenumber: float) -> tuple[np.ndarray, np.ndar
     if not (np.isfinite(max_wavenumber) and max_wavenumber >= 0.0):
         raise ModelError(f"line_rule: expected max_wavenumber >= 0 (1/m), got {max_wavenumber!r}")
     n_seg = line_segments(length, max_wavenumber)
-    t, w_ref = np.polynomial.legendre.leggauss(POINTS_PER_SEGMENT)
+    t, w_ref = gauss_legendre(POINTS_PER_SEGMENT)
     h = length / n_seg
     left = h * np.arange(n_seg)
     x = (left[:, None] + 0.5 * h * (t[None, :] + 1.0)).ravel()
@@ -150,7 +160,7 @@ def section_rule(section: Section, *, degree: int = 4) -> tuple[np.ndarray, np.n
     if section.kind == "rectangle":
         section_radii(section)                      # validates
         n = (int(degree) + 2) // 2
-        t, w_t = np.polynomial.legendre.leggauss(n)
+        t, w_t = gauss_legendre(n)
         hy, hz = 0.5 * float(section.width), 0.5 * float(section.height)
         Y, Z = np.meshgrid(hy * t, hz * t, indexing="ij")
         W = np.outer(hy * w_t, hz * w_t)
@@ -158,7 +168,7 @@ def section_rule(section: Section, *, degree: int = 4) -> tuple[np.ndarray, np.n
     r_i, r_o = section_radii(section)
     n_r = (int(degree) + 3) // 2                    # ceil((degree + 2) / 2)
     n_theta = 4 * ((int(degree) + 4) // 4)          # > degree, multiple of 4
-    t, w_t = np.polynomial.legendre.leggauss(n_r)
+    t, w_t = gauss_legendre(n_r)
     r = 0.5 * (r_o + r_i) + 0.5 * (r_o - r_i) * t
     w_r = 0.5 * (r_o - r_i) * w_t * r               # r dr
     theta = 2.0 * np.pi * np.arange(n_theta) / n_theta

@@ -284,3 +284,28 @@ def test_undamped_gyroscopic_campbell_by_the_hermitian_pencil(name, hermitian):
 
     assert labelled(a)[1:] == labelled(b)[1:]           # (at rest forward and backward coincide)
     np.testing.assert_allclose(a.critical_speeds, b.critical_speeds, rtol=1e-9)
+
+
+@pytest.mark.parametrize("name, frame", [("campbell_seed.yaml", "body"), ("campbell_seed.yaml", "inertial"),
+                                         ("rotor_two_disks.yaml", "inertial"), ("campbell_rotary_consistent.yaml",
+                                                                                 "inertial")])
+def test_batched_campbell_rows_equal_the_per_speed_rows(name, frame, monkeypatch):
+    """The rows of every speed at once (``Linearizer.rows``, an axisymmetric rotor's complex whirl block) and the
+    critical speeds' grid from the same batch equal the per-speed ``_row`` / ``eigen`` path bit for bit: frequencies, growth rates, whirl labels (at rest from the tiny
+    speed), kinds, planes and critical speeds."""
+    import flexmb
+    from flexmb import linear
+    sc = flexmb.load(str(REPO / "scenarios" / name))
+    speeds = np.concatenate([[0.0], np.linspace(50.0, 3000.0, 37)])
+    used, rows = [], linear.Linearizer.rows
+    monkeypatch.setattr(linear.Linearizer, "rows", lambda self, s, f: used.append(rows(self, s, f)) or used[-1])
+    fast = linear.modes(sc, speeds, frame)
+    assert used and used[0] is not None                         # the batched rows were the ones used
+    monkeypatch.setattr(linear.Linearizer, "rows", lambda self, speeds, frame: None)
+    monkeypatch.setattr(linear.Linearizer, "eigen_batch", lambda self, speeds: None)   # critical speeds too
+    plain = linear.modes(sc, speeds, frame)
+    np.testing.assert_array_equal(fast.frequencies, plain.frequencies)
+    np.testing.assert_array_equal(fast.growth_rates, plain.growth_rates)
+    assert fast.whirl.tolist() == plain.whirl.tolist()
+    assert fast.kinds.tolist() == plain.kinds.tolist() and fast.planes.tolist() == plain.planes.tolist()
+    assert fast.critical_speeds == plain.critical_speeds and fast.notes == plain.notes

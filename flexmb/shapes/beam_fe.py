@@ -40,7 +40,7 @@ import math
 import numpy as np
 
 from ..errors import ModelError
-from ..quadrature import section_rule
+from ..quadrature import gauss_legendre, section_rule
 from ..rotations import skew
 from ..scenario.spec import BeamFE, BeamTheory, Geometry, Material, Reduction
 from . import SHAPES
@@ -173,7 +173,7 @@ class BeamFEShapeSet(ShapeSet):
     def _shaft_rule(self) -> None:
         """Quadrature over the shaft: points (n_p, 3), volume weights (n_p,), element of each point and its
         section fields P (n_p, 3, 12) (point displacement per element DOF)."""
-        t, w = np.polynomial.legendre.leggauss(GAUSS_POINTS)
+        t, w = gauss_legendre(GAUSS_POINTS)
         xi, wx = 0.5 * (t + 1.0), 0.5 * w
         pts, wts, elem, P, Ns = [], [], [], [], []
         for e, (i, h, sec, _, py, pz) in enumerate(self.elements):
