@@ -416,9 +416,67 @@ def rhs_general(model, data: Data, t: float, y: np.ndarray) -> np.ndarray:
 def rhs(model):
     """The right-hand side function f(t, y) of the model with its own workspace."""
     data = make_data(model)
+    if model.fast_prescribed and not model.elements and not model.nq_u:
+        return rhs_prescribed_lean(model, data)
     if model.fast_prescribed:
         return lambda t, y: rhs_prescribed(model, data, t, y)
     return lambda t, y: rhs_general(model, data, t, y)
+
+
+def rhs_prescribed_lean(model, data: Data):
+    """``rhs_prescribed`` without force elements, as one closure: the drivers, one Pinocchio pass, and per
+    flexible body its frame's coefficients (``LinearFormBody.coefficients``, inlined) and one product
+    q̈_f = (c · Z_m) [1, q_f, q̇_f]; a body whose model narrows the admissible frame motion still checks it
+    (``check_frame_motion``). Equal to ``rhs_prescribed`` to round-off (tests/test_integrator.py)."""
+    from .bodies.ffr import LinearFormBody
+    n, sk, pd = model.n_f, model.skeleton, data.pin
+    q, v, a = data.q, data.v, data.a
+    v[:] = 0.0
+    a[:] = 0.0
+    drv = data.drv
+    virt_q, virt_P = model.virt_q, model.virt_P
+    g = model.gravity
+    g_list = None if g is None else [float(x) for x in g]
+    base_check = LinearFormBody.check_frame_motion
+    flex = []
+    for b in model.bodies:
+        if b.n_f:
+            nb = b.n_f
+            check = None if type(b.dyn).check_frame_motion is base_check else b.dyn.check_frame_motion
+            y1 = np.zeros(1 + 2 * nb)
+            y1[0] = 1.0
+            flex.append((b.frame, b.qf.start, b.qf.stop, nb, b.dyn.Zm, y1, check))
+    kinematics, frame_motion, frame_rotation = sk.kinematics, sk.frame_motion, sk.frame_rotation
+    c = [1.0] + [0.0] * 15
+
+    def f(t, y):
+        for ev, iq, iv in drv:
+            q[iq], v[iv], a[iv] = ev(t)
+        if len(virt_q):
+            q[virt_q] = virt_P @ y[:n]
+        kinematics(pd, q, v, a)
+        out = np.empty(2 * n)
+        out[:n] = y[n:]
+        for fid, lo, hi, nb, Zm, y1, check in flex:
+            V, Ad = frame_motion(pd, fid)
+            vx, vy, vz, wx, wy, wz = V.tolist()
+            ax, ay, az, ex, ey, ez = Ad.tolist()
+            ax += wy * vz - wz * vy
+            ay += wz * vx - wx * vz
+            az += wx * vy - wy * vx
+            if g_list is not None:
+                gx, gy, gz = (frame_rotation(pd, fid).T @ g).tolist()
+                ax, ay, az = ax - gx, ay - gy, az - gz
+            c[1:] = (ax, ay, az, ex, ey, ez, -(wy * wy + wz * wz), -(wx * wx + wz * wz), -(wx * wx + wy * wy),
+                     wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz)
+            if check is not None:
+                check(np.array(c))
+            y1[1:1 + nb] = y[lo:hi]
+            y1[1 + nb:] = y[n + lo:n + hi]
+            out[n + lo:n + hi] = (c @ Zm).reshape(nb, 1 + 2 * nb) @ y1
+        return out
+
+    return f
 
 
 # -------------------------------------------------------------------------------- positions

@@ -28,21 +28,155 @@ from .results import ENERGY_KEYS
 
 def measure(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True) -> dict:
     """Histories at the samples (t (n,), Y (n, n_state)); see the module docstring."""
+    if lean_applies(model):
+        return measure_prescribed(model, t, Y, energy=energy)
+    return measure_general(model, t, Y, energy=energy)
+
+
+def lean_applies(model) -> bool:
+    """True if ``measure_prescribed`` gives this model's outputs: every reference motion prescribed, no
+    force elements or constraints, every body with its full equations (FFR or rigid)."""
+    return bool(model.fast_prescribed and not model.elements and not model.constraints
+                and all(b.dyn.free_motion for b in model.bodies))
+
+
+CHUNK = 1024
+"""Samples per batch of ``measure_prescribed``'s body terms (memory n (6 + n_f)² per batch)."""
+
+
+def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True) -> dict:
+    """``measure_general`` for a model whose reference motions are all prescribed (``lean_applies``), with
+    the same quantities from the same equations but the bodies' terms at all samples at once: per sample only
+    the kinematics (drivers, Pinocchio's frames); then, per body, M̄ and Q̄ of every sample (``evaluate_batch``),
+    q̈_f from the linear form (the flexible rows of the full equations, which the general path solves for),
+    ẇ = [frame acceleration, q̈_f], the kinetic, strain and gravity energies, the damping power and the
+    drivers' generalized forces τ = Σ_b J_bᵀ (M̄ ẇ − Q̄)_R. Equal to the general path to round-off
+    (tests/test_measure.py)."""
+    from .dynamics import joint_state
+    data = make_data(model)
+    sk, pd = model.skeleton, data.pin
+    n, nv = len(t), sk.nv
+    g = model.gravity
+    drivers = model.drivers
+    can_energy = bool(energy)
+    need_tau = can_energy and bool(drivers)
+    out = _empty_outputs(model, n)
+    frames = {b.name: (np.empty((n, 6)), np.empty((n, 6)), np.empty((n, nv, 6)) if need_tau else None)
+              for b in model.bodies}
+    v_all, q_all = np.empty((n, nv)), np.empty((n, sk.nq))
+    body_rows = [(b.frame, *frames[b.name], *out["bodies"][b.name]) for b in model.bodies]
+    frame_rows = [(j.index.frame_id, *out["joints"][name]) for name, j in model.joints.items()]
+    point_rows = [(model.markers[m].index.frame_id, out["points"][name][0]) for name, m in model.points.items()]
+    motion, placement, jacobian = sk.frame_motion, sk.frame_placement, sk.frame_jacobian
+    for k in range(n):
+        q, v, a = joint_state(model, data, float(t[k]), Y[k])
+        q_all[k], v_all[k] = q, v
+        sk.kinematics(pd, q, v, a)
+        if need_tau:
+            sk.jacobians(pd)
+        for fid, V, Ad, J, P, A in body_rows:
+            V[k], Ad[k] = motion(pd, fid)
+            P[k], A[k] = placement(pd, fid)
+            if J is not None:
+                J[k] = jacobian(pd, fid).T
+        for fid, P, A in frame_rows:
+            P[k], A[k] = placement(pd, fid)
+        for fid, P in point_rows:
+            P[k] = placement(pd, fid)[0]
+    for name, j in model.joints.items():
+        ji = j.index
+        out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
+        out["joint_qv"][name][1][:] = v_all[:, ji.idx_v:ji.idx_v + ji.nv]
+    _, Qf_all, _, Qd_all = _split_rows(model, Y)
+    for name, m in model.points.items():
+        mk = model.markers[m]
+        out["points"][name][1][:] = 0.0 if mk.S is None else Qf_all[:, model.bodies[mk.body].qf] @ mk.S.T
+    if not can_energy:
+        out["energy"] = None
+        out["energy_note"] = "not computed"
+        return out
+    E = {key: np.zeros(n) for key in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
+    tau = np.zeros((n, nv)) if need_tau else None
+    for b in model.bodies:
+        V, Ad, J = frames[b.name]
+        P, A = out["bodies"][b.name]
+        dyn = b.dyn
+        for lo in range(0, n, CHUNK):
+            s = slice(lo, min(n, lo + CHUNK))
+            qf, qdf = Qf_all[s, b.qf], Qd_all[s, b.qf]
+            w = np.concatenate([V[s], qdf], axis=1)
+            gb = None if g is None else np.einsum("nji,j->ni", A[s], g)           # Aᵀ g
+            Mb, Qb = dyn.evaluate_batch(qf, w, gb)
+            E["kinetic"][s] += 0.5 * np.einsum("ni,nij,nj->n", w, Mb, w)
+            if b.n_f:
+                E["strain"][s] += 0.5 * np.einsum("na,ab,nb->n", qf, dyn.inv.k_ff, qf)
+                if dyn.beta or dyn.gamma:              # the damping forces' power (``damping_power``)
+                    _, Qc = dyn.evaluate_batch(qf, w, None, forces=False)
+                    _, Qa = dyn.evaluate_batch(qf, w, None, forces=True)
+                    E["p_diss"][s] -= np.einsum("ni,ni->n", w, Qa - Qc) + np.einsum("na,ab,nb->n", qdf,
+                                                                                    dyn.inv.k_ff, qf)
+            if g is not None:
+                E["gravity"][s] -= dyn.inv.mass * (P[s] @ g) + np.einsum("nij,i,nj->n", A[s], g,
+                                                                         _moments(dyn, qf))
+            if tau is not None:
+                wd = np.concatenate([Ad[s], _qdd(model, b, V[s], Ad[s], gb, qf, qdf)], axis=1)
+                r = np.einsum("nij,nj->ni", Mb, wd) - Qb
+                tau[s] += np.einsum("nvi,ni->nv", J[s], r[:, :6])
+    if tau is not None:
+        iv = np.array([i for _, _, i in drivers], int)
+        E["p_work"][:] = (tau[:, iv] * v_all[:, iv]).sum(axis=1)
+        for d, _, i in drivers:
+            out["driver_force"][d.joint][:] = tau[:, i]
+    out["energy"] = energy_balance(t, E)
+    out["energy_quadrature_error"] = quadrature_error(t, E["p_work"] - E["p_diss"])
+    return out
+
+
+def _split_rows(model, Y):
+    a, b, c = model.nq_u, model.n_pos, model.n_pos + model.nv_u
+    return Y[:, :a], Y[:, a:b], Y[:, b:c], Y[:, c:]
+
+
+def _moments(dyn, Q):
+    """``dyn.moment`` (S_t*) of every row of Q (n, n_f) -> (n, 3)."""
+    St = dyn.inv.c0 + Q @ dyn.inv.Sbar.T
+    if dyn.has_second_order:
+        St = St + 0.5 * np.einsum("nia,na->ni", (Q @ dyn._Ge.T).reshape(len(Q), 3, -1), Q)
+    return St
+
+
+def _qdd(model, b, V, Ad, gb, Q, Qd):
+    """q̈_f (n, n_f) of body b from its linear form at every sample (the coefficients of ``coefficients``)."""
+    if not b.n_f:
+        return np.zeros((len(V), 0))
+    c = b.dyn.coefficients_batch(V, Ad, gb)
+    nf = b.n_f
+    y1 = np.concatenate([np.ones((len(V), 1)), Q, Qd], axis=1)
+    Zm = b.dyn.Zm.reshape(16, nf, 1 + 2 * nf)
+    return np.einsum("nk,kaj,nj->na", c, Zm, y1, optimize=True)
+
+
+def _empty_outputs(model, n):
+    return {"bodies": {b.name: (np.empty((n, 3)), np.empty((n, 3, 3))) for b in model.bodies},
+            "joints": {name: (np.empty((n, 3)), np.empty((n, 3, 3))) for name in model.joints},
+            "joint_qv": {name: (np.empty((n, j.index.nq)), np.empty((n, j.index.nv)))
+                         for name, j in model.joints.items()},
+            "points": {name: (np.empty((n, 3)), np.empty((n, 3))) for name in model.points},
+            "forces": [dict(force=np.zeros((n, 3)), torque=np.zeros((n, 3)),
+                            p1=np.zeros((n, 3)) if e.markers else None,
+                            p2=np.zeros((n, 3)) if len(e.markers) > 1 else None,
+                            joint=np.zeros(n) if e.joint_u is not None else None) for e in model.elements],
+            "driver_force": {d.joint: np.full(n, np.nan) for d, _, _ in model.drivers},
+            "constraints": [dict(force=np.zeros((n, 3)), torque=np.zeros((n, 3)), p1=np.zeros((n, 3)),
+                                 p2=np.zeros((n, 3))) for _ in model.constraints]}
+
+
+def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True) -> dict:
+    """Histories at the samples, one full solve of the equations per sample (any model)."""
     data = make_data(model)
     sk = model.skeleton
     n = len(t)
-    out = {"bodies": {b.name: (np.empty((n, 3)), np.empty((n, 3, 3))) for b in model.bodies},
-           "joints": {name: (np.empty((n, 3)), np.empty((n, 3, 3))) for name in model.joints},
-           "joint_qv": {name: (np.empty((n, j.index.nq)), np.empty((n, j.index.nv)))
-                        for name, j in model.joints.items()},
-           "points": {name: (np.empty((n, 3)), np.empty((n, 3))) for name in model.points},
-           "forces": [dict(force=np.zeros((n, 3)), torque=np.zeros((n, 3)),
-                           p1=np.zeros((n, 3)) if e.markers else None,
-                           p2=np.zeros((n, 3)) if len(e.markers) > 1 else None,
-                           joint=np.zeros(n) if e.joint_u is not None else None) for e in model.elements],
-           "driver_force": {d.joint: np.full(n, np.nan) for d, _, _ in model.drivers},
-           "constraints": [dict(force=np.zeros((n, 3)), torque=np.zeros((n, 3)), p1=np.zeros((n, 3)),
-                                p2=np.zeros((n, 3))) for _ in model.constraints]}
+    out = _empty_outputs(model, n)
     can_energy = energy and all(b.dyn.free_motion for b in model.bodies)
     E = {k: np.zeros(n) for k in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
     g = model.gravity

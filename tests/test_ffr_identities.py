@@ -226,3 +226,36 @@ def test_second_order_linear_form_equals_flexible_rows():
         # multiply Ad, which the linear form has exactly; agreement to round-off
         np.testing.assert_allclose(body.qdd_prescribed(c, q, qd), qdd_ref, rtol=1e-10,
                                    atol=1e-10 * np.abs(qdd_ref).max())
+
+
+# ---------------------------------------------------------------------------- many states at once
+def _damped(body):
+    """The same invariants with material and external damping (β and γ both non-zero)."""
+    from flexmb.scenario.spec import Damping
+    return FFRBody(body.inv, Damping(external_ratio=0.02, internal_ratio=0.01))
+
+
+@pytest.mark.parametrize("kind", ["first-order", "second-order", "damped", "damped-second-order", "rigid"])
+def test_evaluate_batch_equals_evaluate(kind):
+    """``evaluate_batch`` (the outputs' path: every sample at once) equals ``evaluate`` (the time loop's, one
+    state) at 20 random states, with and without gravity and the elastic/damping forces: M̄ and Q to 1e-13 of
+    their size (round-off: the same terms summed in another order)."""
+    from flexmb.bodies.ffr import RigidBody
+    if kind == "rigid":
+        body = RigidBody(FFRInvariants.rigid(2.5, np.array([0.1, -0.02, 0.03]), np.diag([0.01, 0.02, 0.025])))
+    else:
+        body = (random_second_order_body()[0] if "second" in kind else random_body()[0])
+        if "damped" in kind:
+            body = _damped(body)
+            assert body.beta > 0 and body.gamma > 0
+    rng = np.random.default_rng(5)
+    n = 20
+    Q = rng.normal(size=(n, body.n_f)) * 0.05
+    W = rng.normal(size=(n, 6 + body.n_f)) * np.r_[[1, 1, 1, 30, 20, 10], np.ones(body.n_f)]
+    G = rng.normal(size=(n, 3)) * 9.81
+    for g, forces in ((None, True), (G, True), (G, False)):
+        Mb, Qb = body.evaluate_batch(Q, W, g, forces=forces)
+        for k in range(n):
+            M1, Q1 = body.evaluate(Q[k], W[k], None if g is None else g[k], forces=forces)
+            np.testing.assert_allclose(Mb[k], M1, rtol=0, atol=1e-13 * np.abs(M1).max())
+            np.testing.assert_allclose(Qb[k], Q1, rtol=0, atol=1e-13 * np.abs(Q1).max())

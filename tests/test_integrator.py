@@ -43,3 +43,37 @@ def test_blow_up_stops_with_time_and_keeps_history():
     assert res.t[-1] <= 1.0 and len(res.t) >= 100          # nothing reported past the blow-up
     ok = res.t < 0.995                                     # away from the singularity
     np.testing.assert_allclose(res.y[ok, 0], 1.0 / (1.0 - res.t[ok]), rtol=1e-7)
+
+
+def test_lean_prescribed_rhs_equals_the_plain_one():
+    """The closure ``rhs_prescribed_lean`` (the time loop of prescribed models without force elements) equals
+    ``rhs_prescribed`` to round-off at random states and times: a run-up, gravity, body points (virtual joints),
+    a classical body (its frame-motion check kept: a tilting frame is refused the same way), a shaken base."""
+    from pathlib import Path
+
+    import pytest
+
+    import flexmb
+    from flexmb.dynamics import make_data, rhs, rhs_prescribed, rhs_prescribed_lean
+    from flexmb.engine import preflight
+    from flexmb.errors import ModelError
+    repo = Path(__file__).resolve().parents[1]
+    rng = np.random.default_rng(3)
+    for name in ("shaft_ramp_2250.yaml", "hanging_rod.yaml", "shaft_base.yaml", "campbell_classical.yaml",
+                 "kane_spinup.yaml"):
+        model = preflight(flexmb.load(str(repo / "scenarios" / name)))[0]
+        plain = make_data(model)
+        lean = rhs_prescribed_lean(model, make_data(model))
+        assert rhs(model).__qualname__.startswith("rhs_prescribed_lean"), name     # the one the runs use
+        for _ in range(20):
+            y = rng.normal(size=2 * model.n_f) * 1e-3
+            t = float(rng.uniform(0.0, 0.5))
+            a, b = rhs_prescribed(model, plain, t, y), lean(t, y)
+            # the same operations but the coefficient vector's product taken at once: round-off of a sum of
+            # terms as large as the largest entry
+            np.testing.assert_allclose(b, a, rtol=0, atol=1e-13 * np.abs(a).max(), err_msg=name)
+    tilted = preflight(flexmb.load(str(repo / "scenarios" / "campbell_classical.yaml")))[0]
+    tilted.skeleton.model.frames[tilted.bodies[0].frame].placement.rotation = np.array(
+        [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])     # its spin axis turned to the body's y axis
+    with pytest.raises(ModelError, match="rotate about its x axis only"):
+        rhs_prescribed_lean(tilted, make_data(tilted))(0.0, np.zeros(2 * tilted.n_f))

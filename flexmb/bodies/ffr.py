@@ -214,6 +214,19 @@ class LinearFormBody:
                       wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz])
         return c
 
+    @staticmethod
+    def coefficients_batch(V: np.ndarray, Ad: np.ndarray, g_body: np.ndarray | None = None) -> np.ndarray:
+        """``coefficients`` of many frame motions: V, Ad (n, 6) = [v, ω], [v̇, ω̇] (body axes), g_body (n, 3) or
+        None -> c (n, 16)."""
+        vx, vy, vz, wx, wy, wz = np.asarray(V, float).T
+        ax, ay, az, ex, ey, ez = np.asarray(Ad, float).T
+        ax, ay, az = ax + (wy * vz - wz * vy), ay + (wz * vx - wx * vz), az + (wx * vy - wy * vx)
+        if g_body is not None:
+            gx, gy, gz = np.asarray(g_body, float).T
+            ax, ay, az = ax - gx, ay - gy, az - gz
+        return np.stack([np.ones_like(vx), ax, ay, az, ex, ey, ez, -(wy * wy + wz * wz), -(wx * wx + wz * wz),
+                         -(wx * wx + wy * wy), wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz], axis=1)
+
     def qdd_prescribed(self, c: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """q̈_f (n_f,) for a prescribed reference motion with coefficients ``c`` (see ``coefficients``)."""
         return self._apply(self.form_blocks(c, solved=True), q, qd)
@@ -446,6 +459,109 @@ class FFRBody(LinearFormBody):
                     self._external_damping(q, qd, w, R2, Itf_lin, Gw, QR, QT, Qf)
             return M, np.concatenate((QR + QT, Qf))
         return M, np.array(QR + QT)
+
+    def evaluate_batch(self, Q, W, G=None, *, forces=True):
+        """``evaluate`` at many states at once: Q (n, n_f), W (n, 6 + n_f) = [v̄, ω̄, q̇_f] and G (n, 3) gravity in
+        body axes (or None) -> (M̄* (n, 6 + n_f, 6 + n_f), Q (n, 6 + n_f)). The same terms as ``evaluate``, each
+        scalar of it a column here (tests/test_ffr_identities.py compares the two at random states); for the
+        outputs at a run's samples (``flexmb.measure``), not for the time loop."""
+        inv, nf, m = self.inv, self.n_f, self.inv.mass
+        W = np.asarray(W, float)
+        N = len(W)
+        Q = np.asarray(Q, float).reshape(N, nf)
+        qd = W[:, 6:]
+        mv = lambda A, x: np.einsum("nia,na->ni", A, x)      # noqa: E731  (per-sample matrix-vector products)
+        if nf:
+            Z = Q @ self._big[:, 1:].T + self._big[:, 0]     # big @ [1, q] per sample
+            SN = Z[:, 12:].reshape(N, 12, nf)
+            R0, R1 = mv(SN, Q), mv(SN, qd)                   # [S̄ q; N q], [S̄ q̇; N q̇]
+            St = Z[:, :3]
+            Sg = Z[:, 3:12] + R0[:, 3:]
+            Itf = Itf_lin = np.einsum("kj,nja->nka", self._E, SN[:, 3:])
+        else:
+            St = np.broadcast_to(inv.c0, (N, 3))
+            Sg = np.broadcast_to(np.asarray(self._J0), (N, 9))
+        s00, s01, s02, s10, s11, s12, s20, s21, s22 = Sg.T
+        second = self._second
+        if second:
+            Gq = (Q @ self._Gall.T).reshape(N, 15, nf)
+            Geq, Gaq = Gq[:, 0:3], Gq[:, 12:15]
+            RG0, RG1 = mv(Gq, Q), mv(Gq, qd)
+            X = 0.5 * RG0[:, 3:12].T
+            s00, s11, s22 = s00 + 2 * X[0], s11 + 2 * X[4], s22 + 2 * X[8]
+            s01 = s10 = s01 + X[1] + X[3]
+            s02 = s20 = s02 + X[2] + X[6]
+            s12 = s21 = s12 + X[5] + X[7]
+            St = St + 0.5 * RG0[:, 0:3]
+        tr = s00 + s11 + s22
+        cx, cy, cz = St.T
+        I00, I11, I22 = tr - s00, tr - s11, tr - s22
+        M = np.repeat(self._M0[None], N, axis=0)
+        for (i, j), x in {(0, 4): cz, (0, 5): -cy, (1, 3): -cz, (1, 5): cx, (2, 3): cy, (2, 4): -cx,
+                          (3, 1): -cz, (3, 2): cy, (3, 3): I00, (3, 4): -s01, (3, 5): -s02,
+                          (4, 0): cz, (4, 2): -cx, (4, 3): -s10, (4, 4): I11, (4, 5): -s12,
+                          (5, 0): -cy, (5, 1): cx, (5, 3): -s20, (5, 4): -s21, (5, 5): I22}.items():
+            M[:, i, j] = x
+        if nf:
+            if second:
+                M[:, :3, 6:] += Geq
+                M[:, 6:, :3] += Geq.transpose(0, 2, 1)
+                Itf = Itf + Gaq
+            M[:, 3:6, 6:] = Itf
+            M[:, 6:, 3:6] = Itf.transpose(0, 2, 1)
+        vx, vy, vz, ox, oy, oz = W[:, :6].T
+        wvx, wvy, wvz = oy * vz - oz * vy, oz * vx - ox * vz, ox * vy - oy * vx
+        wcx, wcy, wcz = oy * cz - oz * cy, oz * cx - ox * cz, ox * cy - oy * cx
+        Iox = I00 * ox - s01 * oy - s02 * oz
+        Ioy = -s10 * ox + I11 * oy - s12 * oz
+        Ioz = -s20 * ox - s21 * oy + I22 * oz
+        QR = [-(m * wvx + oy * wcz - oz * wcy), -(m * wvy + oz * wcx - ox * wcz), -(m * wvz + ox * wcy - oy * wcx)]
+        QT = [-(cy * wvz - cz * wvy + oy * Ioz - oz * Ioy), -(cz * wvx - cx * wvz + oz * Iox - ox * Ioz),
+              -(cx * wvy - cy * wvx + ox * Ioy - oy * Iox)]
+        if G is not None:
+            gx, gy, gz = np.asarray(G, float).T
+            QR = [QR[0] + m * gx, QR[1] + m * gy, QR[2] + m * gz]
+            QT = [QT[0] + (cy * gz - cz * gy), QT[1] + (cz * gx - cx * gz), QT[2] + (cx * gy - cy * gx)]
+        else:
+            gx = gy = gz = 0.0
+        if not nf:
+            return M, np.stack(QR + QT, axis=1)
+        sx, sy, sz = (R1[:, :3] + RG1[:, 0:3]).T if second else R1[:, :3].T
+        P = R1[:, 3:].T
+        QR = [QR[0] - 2 * (oy * sz - oz * sy), QR[1] - 2 * (oz * sx - ox * sz), QR[2] - 2 * (ox * sy - oy * sx)]
+        trP = P[0] + P[4] + P[8]
+        QT = [QT[0] - 2 * (ox * trP - (P[0] * ox + P[1] * oy + P[2] * oz)),
+              QT[1] - 2 * (oy * trP - (P[3] * ox + P[4] * oy + P[5] * oz)),
+              QT[2] - 2 * (oz * trP - (P[6] * ox + P[7] * oy + P[8] * oz))]
+        aW = np.stack([wvx - gx, wvy - gy, wvz - gz, -(oy * oy + oz * oz), ox * oy, ox * oz, ox * oy,
+                       -(ox * ox + oz * oz), oy * oz, ox * oz, oy * oz, -(ox * ox + oy * oy)], axis=1)
+        Gw = (W[:, 3:6] @ self._Gf).reshape(N, nf, nf)
+        Qf = -(np.einsum("nk,nka->na", aW, SN) + mv(Gw, 2.0 * qd))
+        if second:                                   # ``_second_order_terms``, per sample
+            h = mv((qd @ self._Gea.T).reshape(N, 6, nf), qd).T
+            x00, x01, x02, x10, x11, x12, x20, x21, x22 = RG1[:, 3:12].T
+            d00, d11, d22 = 2 * x00, 2 * x11, 2 * x22
+            d01, d02, d12 = x01 + x10, x02 + x20, x12 + x21
+            dtr = d00 + d11 + d22
+            t0 = (dtr - d00) * ox - d01 * oy - d02 * oz
+            t1 = -d01 * ox + (dtr - d11) * oy - d12 * oz
+            t2 = -d02 * ox - d12 * oy + (dtr - d22) * oz
+            hx, hy, hz = RG1[:, 12:15].T
+            QT = [QT[0] - (t0 + (oy * hz - oz * hy) + h[3]), QT[1] - (t1 + (oz * hx - ox * hz) + h[4]),
+                  QT[2] - (t2 + (ox * hy - oy * hx) + h[5])]
+            QR = [QR[0] - h[0], QR[1] - h[1], QR[2] - h[2]]
+            Qf -= np.einsum("nk,nka->na", aW, Gq[:, :12])
+        if forces:
+            Qf -= Q @ inv.k_ff.T + qd @ self.D.T
+            if self.beta:                            # ``_external_damping``, per sample
+                b, o = self.beta, W[:, 3:6]
+                f = R1[:, :3] + np.cross(o, R0[:, :3])
+                Pq = R0[:, 3:].reshape(N, 3, 3)
+                t = mv(Itf_lin, qd) + o * np.trace(Pq, axis1=1, axis2=2)[:, None] - mv(Pq, o)
+                QR = [QR[k] - b * f[:, k] for k in range(3)]
+                QT = [QT[k] - b * t[:, k] for k in range(3)]
+                Qf -= b * mv(Gw, Q)
+        return M, np.concatenate([np.stack(QR + QT, axis=1), Qf], axis=1)
 
     def _second_order_terms(self, qd, w, Gq, RG, aW, QR, QT, Qf) -> None:
         """The Δ terms of Q̄_v (and gravity's Γ(g) q) of the second-order field (module docstring); Gq, RG:
