@@ -423,6 +423,33 @@ def rhs(model):
     return lambda t, y: rhs_general(model, data, t, y)
 
 
+def prescribed_state(model, data: Data):
+    """``joint_state`` of a model without undriven joints (``fast_prescribed``), as a closure (t, y) -> (q, v, a)
+    (data's arrays): the drivers in closed form (one standing still, at a constant rate 0, set once), the virtual
+    joints of body points from q_f."""
+    n = model.n_f
+    q, v, a = data.q, data.v, data.a
+    v[:] = 0.0
+    a[:] = 0.0
+    drv = []
+    for (ev, iq, iv), (d, _, _) in zip(data.drv, model.drivers):
+        if d.constant_rate and d.steady()[1] == 0.0:
+            q[iq], v[iv], a[iv] = ev(0.0)
+        else:
+            drv.append((ev, iq, iv))
+    virt_q, virt_P = model.virt_q, model.virt_P
+    virt = len(virt_q) > 0
+
+    def state(t, y):
+        for ev, iq, iv in drv:
+            q[iq], v[iv], a[iv] = ev(t)
+        if virt:
+            q[virt_q] = virt_P @ y[:n]
+        return q, v, a
+
+    return state
+
+
 def rhs_prescribed_lean(model, data: Data):
     """``rhs_prescribed`` without force elements, as one closure: the drivers, one Pinocchio pass, and per
     flexible body its frame's coefficients (``LinearFormBody.coefficients``, inlined) and one product
@@ -430,11 +457,7 @@ def rhs_prescribed_lean(model, data: Data):
     (``check_frame_motion``). Equal to ``rhs_prescribed`` to round-off (tests/test_integrator.py)."""
     from .bodies.ffr import LinearFormBody
     n, sk, pd = model.n_f, model.skeleton, data.pin
-    q, v, a = data.q, data.v, data.a
-    v[:] = 0.0
-    a[:] = 0.0
-    drv = data.drv
-    virt_q, virt_P = model.virt_q, model.virt_P
+    state = prescribed_state(model, data)
     g = model.gravity
     g_list = None if g is None else [float(x) for x in g]
     base_check = LinearFormBody.check_frame_motion
@@ -450,11 +473,7 @@ def rhs_prescribed_lean(model, data: Data):
     c = [1.0] + [0.0] * 15
 
     def f(t, y):
-        for ev, iq, iv in drv:
-            q[iq], v[iv], a[iv] = ev(t)
-        if len(virt_q):
-            q[virt_q] = virt_P @ y[:n]
-        kinematics(pd, q, v, a)
+        kinematics(pd, *state(t, y))
         out = np.empty(2 * n)
         out[:n] = y[n:]
         for fid, lo, hi, nb, Zm, y1, check in flex:

@@ -52,7 +52,7 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
     ẇ = [frame acceleration, q̈_f], the kinetic, strain and gravity energies, the damping power and the
     drivers' generalized forces τ = Σ_b J_bᵀ (M̄ ẇ − Q̄)_R. Equal to the general path to round-off
     (tests/test_measure.py)."""
-    from .dynamics import joint_state
+    from .dynamics import prescribed_state
     data = make_data(model)
     sk, pd = model.skeleton, data.pin
     n, nv = len(t), sk.nv
@@ -61,28 +61,42 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
     can_energy = bool(energy)
     need_tau = can_energy and bool(drivers)
     out = _empty_outputs(model, n)
-    frames = {b.name: (np.empty((n, 6)), np.empty((n, 6)), np.empty((n, nv, 6)) if need_tau else None)
+    frames = {b.name: (np.empty((n, 6)), np.empty((n, 6)), np.empty((n, 6, nv)) if need_tau else None)
               for b in model.bodies}
     v_all, q_all = np.empty((n, nv)), np.empty((n, sk.nq))
-    body_rows = [(b.frame, *frames[b.name], *out["bodies"][b.name]) for b in model.bodies]
-    frame_rows = [(j.index.frame_id, *out["joints"][name]) for name, j in model.joints.items()]
+    # each Pinocchio frame placed once per sample (a body's frame is often its joint's): fid -> (P, A) rows
+    placed = {}
+    for b in model.bodies:
+        placed.setdefault(b.frame, out["bodies"][b.name])
+    for name, j in model.joints.items():
+        placed.setdefault(j.index.frame_id, out["joints"][name])
+    body_rows = [(b.frame, *frames[b.name]) for b in model.bodies]
+    frame_rows = [(fid, P, A) for fid, (P, A) in placed.items()]
     point_rows = [(model.markers[m].index.frame_id, out["points"][name][0]) for name, m in model.points.items()]
     motion, placement, jacobian = sk.frame_motion, sk.frame_placement, sk.frame_jacobian
-    for k in range(n):
-        q, v, a = joint_state(model, data, float(t[k]), Y[k])
+    state = prescribed_state(model, data)
+    for k in range(n):                  # stored row by row: Pinocchio's arrays die at once (no GC passes)
+        q, v, a = state(float(t[k]), Y[k])
         q_all[k], v_all[k] = q, v
         sk.kinematics(pd, q, v, a)
         if need_tau:
             sk.jacobians(pd)
-        for fid, V, Ad, J, P, A in body_rows:
+        for fid, V, Ad, J in body_rows:
             V[k], Ad[k] = motion(pd, fid)
-            P[k], A[k] = placement(pd, fid)
             if J is not None:
-                J[k] = jacobian(pd, fid).T
+                J[k] = jacobian(pd, fid)
         for fid, P, A in frame_rows:
             P[k], A[k] = placement(pd, fid)
         for fid, P in point_rows:
             P[k] = placement(pd, fid)[0]
+    for b in model.bodies:
+        P, A = placed[b.frame]
+        if P is not out["bodies"][b.name][0]:
+            out["bodies"][b.name][0][:], out["bodies"][b.name][1][:] = P, A
+    for name, j in model.joints.items():
+        P, A = placed[j.index.frame_id]
+        if P is not out["joints"][name][0]:
+            out["joints"][name][0][:], out["joints"][name][1][:] = P, A
     for name, j in model.joints.items():
         ji = j.index
         out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
@@ -105,23 +119,21 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
             s = slice(lo, min(n, lo + CHUNK))
             qf, qdf = Qf_all[s, b.qf], Qd_all[s, b.qf]
             w = np.concatenate([V[s], qdf], axis=1)
-            gb = None if g is None else np.einsum("nji,j->ni", A[s], g)           # Aᵀ g
+            gb = None if g is None else g @ A[s]                                  # Aᵀ g per sample
             Mb, Qb = dyn.evaluate_batch(qf, w, gb)
-            E["kinetic"][s] += 0.5 * np.einsum("ni,nij,nj->n", w, Mb, w)
+            E["kinetic"][s] += 0.5 * (w * _mv(Mb, w)).sum(axis=1)
             if b.n_f:
-                E["strain"][s] += 0.5 * np.einsum("na,ab,nb->n", qf, dyn.inv.k_ff, qf)
+                E["strain"][s] += 0.5 * ((qf @ dyn.inv.k_ff) * qf).sum(axis=1)
                 if dyn.beta or dyn.gamma:              # the damping forces' power (``damping_power``)
                     _, Qc = dyn.evaluate_batch(qf, w, None, forces=False)
                     _, Qa = dyn.evaluate_batch(qf, w, None, forces=True)
-                    E["p_diss"][s] -= np.einsum("ni,ni->n", w, Qa - Qc) + np.einsum("na,ab,nb->n", qdf,
-                                                                                    dyn.inv.k_ff, qf)
+                    E["p_diss"][s] -= (w * (Qa - Qc)).sum(axis=1) + ((qdf @ dyn.inv.k_ff) * qf).sum(axis=1)
             if g is not None:
-                E["gravity"][s] -= dyn.inv.mass * (P[s] @ g) + np.einsum("nij,i,nj->n", A[s], g,
-                                                                         _moments(dyn, qf))
+                E["gravity"][s] -= dyn.inv.mass * (P[s] @ g) + ((g @ A[s]) * _moments(dyn, qf)).sum(axis=1)
             if tau is not None:
                 wd = np.concatenate([Ad[s], _qdd(model, b, V[s], Ad[s], gb, qf, qdf)], axis=1)
-                r = np.einsum("nij,nj->ni", Mb, wd) - Qb
-                tau[s] += np.einsum("nvi,ni->nv", J[s], r[:, :6])
+                r = _mv(Mb, wd) - Qb
+                tau[s] += np.matmul(r[:, None, :6], J[s])[:, 0]                    # Jᵀ r[:6] per sample
     if tau is not None:
         iv = np.array([i for _, _, i in drivers], int)
         E["p_work"][:] = (tau[:, iv] * v_all[:, iv]).sum(axis=1)
@@ -130,6 +142,11 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
     out["energy"] = energy_balance(t, E)
     out["energy_quadrature_error"] = quadrature_error(t, E["p_work"] - E["p_diss"])
     return out
+
+
+def _mv(A, x):
+    """A[k] @ x[k] for every k: (n, i, j), (n, j) -> (n, i)."""
+    return np.matmul(A, x[:, :, None])[:, :, 0]
 
 
 def _split_rows(model, Y):
@@ -141,7 +158,7 @@ def _moments(dyn, Q):
     """``dyn.moment`` (S_t*) of every row of Q (n, n_f) -> (n, 3)."""
     St = dyn.inv.c0 + Q @ dyn.inv.Sbar.T
     if dyn.has_second_order:
-        St = St + 0.5 * np.einsum("nia,na->ni", (Q @ dyn._Ge.T).reshape(len(Q), 3, -1), Q)
+        St = St + 0.5 * _mv((Q @ dyn._Ge.T).reshape(len(Q), 3, -1), Q)
     return St
 
 
@@ -152,8 +169,8 @@ def _qdd(model, b, V, Ad, gb, Q, Qd):
     c = b.dyn.coefficients_batch(V, Ad, gb)
     nf = b.n_f
     y1 = np.concatenate([np.ones((len(V), 1)), Q, Qd], axis=1)
-    Zm = b.dyn.Zm.reshape(16, nf, 1 + 2 * nf)
-    return np.einsum("nk,kaj,nj->na", c, Zm, y1, optimize=True)
+    Zy = (y1 @ b.dyn.Zm.reshape(16 * nf, 1 + 2 * nf).T).reshape(len(V), 16, nf)   # Z_m,k [1, q, q̇] per k
+    return (c[:, :, None] * Zy).sum(axis=1)
 
 
 def _empty_outputs(model, n):

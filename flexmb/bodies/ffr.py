@@ -470,14 +470,14 @@ class FFRBody(LinearFormBody):
         N = len(W)
         Q = np.asarray(Q, float).reshape(N, nf)
         qd = W[:, 6:]
-        mv = lambda A, x: np.einsum("nia,na->ni", A, x)      # noqa: E731  (per-sample matrix-vector products)
+        mv = lambda A, x: np.matmul(A, x[:, :, None])[:, :, 0]   # noqa: E731  (per-sample matrix-vector products)
         if nf:
             Z = Q @ self._big[:, 1:].T + self._big[:, 0]     # big @ [1, q] per sample
             SN = Z[:, 12:].reshape(N, 12, nf)
             R0, R1 = mv(SN, Q), mv(SN, qd)                   # [S̄ q; N q], [S̄ q̇; N q̇]
             St = Z[:, :3]
             Sg = Z[:, 3:12] + R0[:, 3:]
-            Itf = Itf_lin = np.einsum("kj,nja->nka", self._E, SN[:, 3:])
+            Itf = Itf_lin = np.matmul(self._E, SN[:, 3:])
         else:
             St = np.broadcast_to(inv.c0, (N, 3))
             Sg = np.broadcast_to(np.asarray(self._J0), (N, 9))
@@ -536,7 +536,7 @@ class FFRBody(LinearFormBody):
         aW = np.stack([wvx - gx, wvy - gy, wvz - gz, -(oy * oy + oz * oz), ox * oy, ox * oz, ox * oy,
                        -(ox * ox + oz * oz), oy * oz, ox * oz, oy * oz, -(ox * ox + oy * oy)], axis=1)
         Gw = (W[:, 3:6] @ self._Gf).reshape(N, nf, nf)
-        Qf = -(np.einsum("nk,nka->na", aW, SN) + mv(Gw, 2.0 * qd))
+        Qf = -(np.matmul(aW[:, None, :], SN)[:, 0] + mv(Gw, 2.0 * qd))
         if second:                                   # ``_second_order_terms``, per sample
             h = mv((qd @ self._Gea.T).reshape(N, 6, nf), qd).T
             x00, x01, x02, x10, x11, x12, x20, x21, x22 = RG1[:, 3:12].T
@@ -550,7 +550,7 @@ class FFRBody(LinearFormBody):
             QT = [QT[0] - (t0 + (oy * hz - oz * hy) + h[3]), QT[1] - (t1 + (oz * hx - ox * hz) + h[4]),
                   QT[2] - (t2 + (ox * hy - oy * hx) + h[5])]
             QR = [QR[0] - h[0], QR[1] - h[1], QR[2] - h[2]]
-            Qf -= np.einsum("nk,nka->na", aW, Gq[:, :12])
+            Qf -= np.matmul(aW[:, None, :], Gq[:, :12])[:, 0]
         if forces:
             Qf -= Q @ inv.k_ff.T + qd @ self.D.T
             if self.beta:                            # ``_external_damping``, per sample
