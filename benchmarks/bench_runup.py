@@ -86,7 +86,7 @@ def main(argv=None):
           f"({nfev} evaluations); ratio {ours / theirs:.2f} (target <= 1.5); solutions differ by {diff:.1e} "
           "(relative to the largest coordinate)")
     print(f"  of which the integration alone {integ:.3f} s (ratio {integ / theirs:.2f}); the rest is the outputs at "
-          f"{len(t_out)} samples (frames, points, energy balance: the full equations once more per sample)")
+          f"{len(t_out)} samples (frames, points, driver forces, energy balance)")
     write_json(args.json, out)
 
 

@@ -1,2 +1,2 @@
 """The package version (one place; read by the results file and the command line)."""
-__version__ = "0.5.0"
+__version__ = "0.6.0"
