@@ -101,7 +101,7 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
         ji = j.index
         out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
         out["joint_qv"][name][1][:] = v_all[:, ji.idx_v:ji.idx_v + ji.nv]
-    _, Qf_all, _, Qd_all = _split_rows(model, Y)
+    _, Qf_all, _, Qd_all = (x.T for x in model.split(Y.T))          # columns of every sample
     for name, m in model.points.items():
         mk = model.markers[m]
         out["points"][name][1][:] = 0.0 if mk.S is None else Qf_all[:, model.bodies[mk.body].qf] @ mk.S.T
@@ -131,7 +131,7 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
             if g is not None:
                 E["gravity"][s] -= dyn.inv.mass * (P[s] @ g) + ((g @ A[s]) * _moments(dyn, qf)).sum(axis=1)
             if tau is not None:
-                wd = np.concatenate([Ad[s], _qdd(model, b, V[s], Ad[s], gb, qf, qdf)], axis=1)
+                wd = np.concatenate([Ad[s], _qdd(b, V[s], Ad[s], gb, qf, qdf)], axis=1)
                 r = _mv(Mb, wd) - Qb
                 tau[s] += np.matmul(r[:, None, :6], J[s])[:, 0]                    # Jᵀ r[:6] per sample
     if tau is not None:
@@ -149,11 +149,6 @@ def _mv(A, x):
     return np.matmul(A, x[:, :, None])[:, :, 0]
 
 
-def _split_rows(model, Y):
-    a, b, c = model.nq_u, model.n_pos, model.n_pos + model.nv_u
-    return Y[:, :a], Y[:, a:b], Y[:, b:c], Y[:, c:]
-
-
 def _moments(dyn, Q):
     """``dyn.moment`` (S_t*) of every row of Q (n, n_f) -> (n, 3)."""
     St = dyn.inv.c0 + Q @ dyn.inv.Sbar.T
@@ -162,7 +157,7 @@ def _moments(dyn, Q):
     return St
 
 
-def _qdd(model, b, V, Ad, gb, Q, Qd):
+def _qdd(b, V, Ad, gb, Q, Qd):
     """q̈_f (n, n_f) of body b from its linear form at every sample (the coefficients of ``coefficients``)."""
     if not b.n_f:
         return np.zeros((len(V), 0))
