@@ -124,10 +124,7 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
             E["kinetic"][s] += 0.5 * (w * _mv(Mb, w)).sum(axis=1)
             if b.n_f:
                 E["strain"][s] += 0.5 * ((qf @ dyn.inv.k_ff) * qf).sum(axis=1)
-                if dyn.beta or dyn.gamma:              # the damping forces' power (``damping_power``)
-                    _, Qc = dyn.evaluate_batch(qf, w, None, forces=False)
-                    _, Qa = dyn.evaluate_batch(qf, w, None, forces=True)
-                    E["p_diss"][s] -= (w * (Qa - Qc)).sum(axis=1) + ((qdf @ dyn.inv.k_ff) * qf).sum(axis=1)
+                E["p_diss"][s] -= dyn.damping_power_batch(qf, w)
             if g is not None:
                 E["gravity"][s] -= dyn.inv.mass * (P[s] @ g) + ((g @ A[s]) * _moments(dyn, qf)).sum(axis=1)
             if tau is not None:
@@ -190,6 +187,8 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
     n = len(t)
     out = _empty_outputs(model, n)
     can_energy = energy and all(b.dyn.free_motion for b in model.bodies)
+    damped = [np.empty((n, 6 + b.n_f)) if can_energy and b.n_f and (b.dyn.beta or b.dyn.gamma) else None
+              for b in model.bodies]
     E = {k: np.zeros(n) for k in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
     g = model.gravity
     drv_v = np.array([iv for _, _, iv in model.drivers], int)
@@ -267,7 +266,8 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
                 qf = q_f[b.qf]
                 if b.n_f:
                     strain += b.dyn.strain_energy(qf)
-                    p_diss -= b.dyn.damping_power(qf, w)
+                    if damped[b.index] is not None:
+                        damped[b.index][k] = w          # its damping power: after the loop, all samples at once
                 if g is not None:
                     grav -= g @ (b.dyn.inv.mass * p + A @ b.dyn.moment(qf))
                 if tau is not None:
@@ -281,6 +281,9 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
             E["kinetic"][k], E["strain"][k], E["gravity"][k], E["springs"][k] = kin, strain, grav, springs
             E["p_work"][k], E["p_diss"][k] = p_work, p_diss
     if can_energy:
+        for b, W in zip(model.bodies, damped):
+            if W is not None:
+                E["p_diss"] -= b.dyn.damping_power_batch(Y[:, model.nq_u + b.qf.start:model.nq_u + b.qf.stop], W)
         out["energy"] = energy_balance(t, E)
         out["energy_quadrature_error"] = quadrature_error(t, E["p_work"] - E["p_diss"])
     else:

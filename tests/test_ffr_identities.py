@@ -259,3 +259,25 @@ def test_evaluate_batch_equals_evaluate(kind):
             M1, Q1 = body.evaluate(Q[k], W[k], None if g is None else g[k], forces=forces)
             np.testing.assert_allclose(Mb[k], M1, rtol=0, atol=1e-13 * np.abs(M1).max())
             np.testing.assert_allclose(Qb[k], Q1, rtol=0, atol=1e-13 * np.abs(Q1).max())
+
+
+def test_damping_power_batch_equals_the_forces_power():
+    """The damping forces' power of many states at once equals, per state, w·(Q_all − Q_conservative) + q̇ᵀ k q
+    from the single-state ``evaluate`` (1e-13 of the largest term), and is <= 0 for material damping alone (the
+    external damping also does work on the spin; only its sign-free value is checked there)."""
+    from flexmb.scenario.spec import Damping
+    base = random_body()[0]
+    rng = np.random.default_rng(9)
+    Q = rng.normal(size=(30, base.n_f)) * 0.05
+    W = rng.normal(size=(30, 6 + base.n_f)) * np.r_[[1, 1, 1, 30, 20, 10], np.ones(base.n_f)]
+    for damping in (Damping(external_ratio=0.02, internal_ratio=0.01), Damping(internal_ratio=0.03)):
+        body = FFRBody(base.inv, damping)
+        P = body.damping_power_batch(Q, W, chunk=7)               # several chunks
+        for k in range(len(W)):
+            Qa = body.evaluate(Q[k], W[k], None, forces=True)[1]
+            Qc = body.evaluate(Q[k], W[k], None, forces=False)[1]
+            terms = np.r_[W[k] * (Qa - Qc), W[k, 6:] * (body.inv.k_ff @ Q[k])]
+            assert P[k] == pytest.approx(terms.sum(), abs=1e-13 * np.abs(terms).max())
+        if not damping.external_ratio:
+            assert np.all(P <= 1e-12 * np.abs(P).max())
+    assert not np.any(base.damping_power_batch(Q, W))             # undamped: no power

@@ -645,12 +645,23 @@ class FFRBody(LinearFormBody):
     def damping_power(self, q, w):
         """Power (W) of the material and external damping forces on the motion w (<= 0 for internal
         damping; external damping acts on the inertial deflection rate only)."""
+        return float(self.damping_power_batch(np.asarray(q, float)[None], np.asarray(w, float)[None])[0])
+
+    def damping_power_batch(self, Q, W, chunk: int = 1024) -> np.ndarray:
+        """``damping_power`` of many states (Q (n, n_f), W (n, 6 + n_f)) -> (n,): w·(Q_all − Q_conservative)
+        + q̇ᵀ k q, the generalized forces from ``evaluate_batch`` with and without the forces (chunks of
+        ``chunk`` states bound its memory)."""
+        W = np.asarray(W, float)
+        out = np.zeros(len(W))
         if not self.n_f or (self.beta == 0 and self.gamma == 0):
-            return 0.0
-        M, Q_all = self.evaluate(q, w, None, forces=True)
-        _, Q_cons = self.evaluate(q, w, None, forces=False)
-        elastic = -(self.inv.k_ff @ q)
-        return float(w @ (Q_all - Q_cons) - w[6:] @ elastic)
+            return out
+        Q = np.asarray(Q, float).reshape(len(W), self.n_f)
+        for lo in range(0, len(W), chunk):
+            s = slice(lo, lo + chunk)
+            _, Qa = self.evaluate_batch(Q[s], W[s], None, forces=True)
+            _, Qc = self.evaluate_batch(Q[s], W[s], None, forces=False)
+            out[s] = (W[s] * (Qa - Qc)).sum(axis=1) + ((W[s, 6:] @ self.inv.k_ff) * Q[s]).sum(axis=1)
+        return out
 
     def momentum_body(self, q, w):
         """Linear momentum ∫ρ v̄_P (3,) and angular momentum about the frame origin ∫ρ ū × v̄_P (3,),
