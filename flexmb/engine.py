@@ -142,7 +142,7 @@ def preflight(scenario: Scenario):
     """Everything a run does before it integrates, refusing what it cannot do (``ModelError``): the memory
     it needs (before the model, whose set-up may be what cannot fit), the model and its consistent initial
     state, the problem, the integrator that will run and the work estimate. Returns (model, y0,
-    consistency, problem, method, work); ``flexmb check`` and ``simulate`` share it."""
+    consistency, problem, method, work); ``flexmb check --build`` and ``simulate`` share it."""
     from .budget import check_memory, check_work, work_estimate
     check_memory(scenario)
     model, y0, consistency = prepare(scenario)
