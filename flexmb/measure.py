@@ -192,10 +192,7 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
     E = {k: np.zeros(n) for k in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
     g = model.gravity
     drv_v = np.array([iv for _, _, iv in model.drivers], int)
-    joint_axes = {}
-    for name, j in model.joints.items():
-        if j.spec.axis is not None and j.u is not None and j.spec.type.scalar:
-            joint_axes[name] = np.asarray(j.spec.axis, float)
+    joint_axes = _joint_axes(model)
     for k in range(n):
         y = Y[k]
         udot, lam = accelerations(model, data, float(t[k]), y, keep=True)
@@ -220,36 +217,8 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
             out["points"][name][1][k] = mrk.S @ q_f[model.bodies[mrk.body].qf] if mrk.S is not None else 0.0
         # wrenches on markers (elements and constraints), for the outputs and the drivers' power
         tau = np.zeros(model.skeleton.nv) if can_energy and len(drv_v) else None
-        p_work = p_diss = springs = 0.0
-        for e, rec, (W, jf) in zip(model.elements, out["forces"], K.elements):
-            X = [K.markers[m] for m in e.markers]
-            if X:
-                rec["force"][k], rec["torque"][k] = W[0]
-                rec["p1"][k] = X[0].p
-                if len(X) > 1:
-                    rec["p2"][k] = X[1].p
-            if e.joint_u is not None:
-                rec["joint"][k] = jf
-                j = model.joints[e.obj.joint]
-                pj, Aj = out["joints"][e.obj.joint][0][k], out["joints"][e.obj.joint][1][k]
-                ax = Aj @ joint_axes.get(e.obj.joint, np.zeros(3))
-                if j.spec.type.value == "revolute":
-                    rec["torque"][k] = jf * ax
-                else:
-                    rec["force"][k] = jf * ax
-            if tau is not None:
-                for (F, T), x in zip(W, X):
-                    tau -= x.Jv[:3].T @ F + x.Jv[3:].T @ T
-            if can_energy:
-                states = [x.state() for x in X]
-                springs += e.obj.potential(states)
-                jq = jv_ = 0.0
-                if e.joint_u is not None:
-                    jq = K.q[model.joints[e.obj.joint].index.idx_q]
-                    jv_ = K.v[e.joint_v]
-                pw, pd = e.obj.powers(float(t[k]), states, jq, jv_)
-                p_work += pw
-                p_diss += pd
+        springs, p_work, p_diss = _element_records(model, k, float(t[k]), K.q, K.v, K.markers, K.elements, out,
+                                                   joint_axes, tau, can_energy)
         for c, rec, (G1, G2) in zip(model.constraints, out["constraints"], K.constraint_parts):
             lc = lam[c.rows]
             W1, W2 = G1.T @ lc, G2.T @ lc
@@ -291,6 +260,49 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
         out["energy_note"] = ("no energy balance: the classical formulation has no kinetic energy of its "
                               "reference motion in this engine" if energy else "not computed")
     return out
+
+
+def _joint_axes(model) -> dict:
+    return {name: np.asarray(j.spec.axis, float) for name, j in model.joints.items()
+            if j.spec.axis is not None and j.u is not None and j.spec.type.scalar}
+
+
+def _element_records(model, k, t_k, q, v, markers, eouts, out, joint_axes, tau, can_energy):
+    """Sample k of the force elements' outputs (force, torque and points on body 1, a joint element's force
+    along its axis), their share of the drivers' generalized forces (subtracted from ``tau`` if given) and,
+    with ``can_energy``, (springs' energy, work power, dissipated power); ``eouts`` per element (wrenches,
+    joint force) and ``markers`` (index -> MarkerKin) from the sample's evaluation."""
+    p_work = p_diss = springs = 0.0
+    for e, rec, (W, jf) in zip(model.elements, out["forces"], eouts):
+        X = [markers[m] for m in e.markers]
+        if X:
+            rec["force"][k], rec["torque"][k] = W[0]
+            rec["p1"][k] = X[0].p
+            if len(X) > 1:
+                rec["p2"][k] = X[1].p
+        if e.joint_u is not None:
+            rec["joint"][k] = jf
+            j = model.joints[e.obj.joint]
+            Aj = out["joints"][e.obj.joint][1][k]
+            ax = Aj @ joint_axes.get(e.obj.joint, np.zeros(3))
+            if j.spec.type.value == "revolute":
+                rec["torque"][k] = jf * ax
+            else:
+                rec["force"][k] = jf * ax
+        if tau is not None:
+            for (F, T), x in zip(W, X):
+                tau -= x.Jv[:3].T @ F + x.Jv[3:].T @ T
+        if can_energy:
+            states = [x.state() for x in X]
+            springs += e.obj.potential(states)
+            jq = jv_ = 0.0
+            if e.joint_u is not None:
+                jq = q[model.joints[e.obj.joint].index.idx_q]
+                jv_ = v[e.joint_v]
+            pw, pd = e.obj.powers(t_k, states, jq, jv_)
+            p_work += pw
+            p_diss += pd
+    return springs, p_work, p_diss
 
 
 def cumulative(t: np.ndarray, p: np.ndarray) -> np.ndarray:
