@@ -144,12 +144,13 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
 
 
 def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True) -> dict:
-    """``measure_general`` for any model whose bodies all have their full equations, in two passes: per sample
-    the kinematics, the bodies' frames and Jacobians, the force elements (their wrenches, records, energy and
-    powers: ``_element_records``) and the constraints' rows; then for all samples at once the bodies' M̄ and Q̄
-    (``evaluate_batch``), the system M u̇ = f (or its KKT form with the constraints) assembled and solved, and
-    from u̇ and λ the constraint reactions, the energies and the drivers' generalized forces. The same
-    equations as ``accelerations`` per sample; equal to ``measure_general`` to round-off (tests/test_measure.py)."""
+    """``measure_general`` for any model whose bodies all have their full equations, in two passes over each
+    chunk of ``CHUNK`` samples: per sample the kinematics, the bodies' frames and Jacobians, the force elements
+    (their wrenches, records, energy and powers: ``_element_records``) and the constraints' rows; then for the
+    chunk's samples at once the bodies' M̄ and Q̄ (``evaluate_batch``), the system M u̇ = f (or its KKT form with the
+    constraints) assembled and solved, and from u̇ and λ the constraint reactions, the energies and the drivers'
+    generalized forces. The same equations as ``accelerations`` per sample; equal to ``measure_general`` to
+    round-off (tests/test_measure.py). Its work arrays are bounded by the chunk."""
     from .dynamics import constraint_rows, element_forces, kinematics, marker_kin
     data = make_data(model)
     sk, pd = model.skeleton, data.pin
@@ -161,91 +162,91 @@ def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
     need_tau = can_energy and len(drv_v) > 0
     joint_axes = _joint_axes(model)
     E = {key: np.zeros(n) for key in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
-    body_V = [np.empty((n, 6)) for _ in model.bodies]
-    body_Ad = [np.empty((n, 6)) for _ in model.bodies]
-    body_J = [np.empty((n, 6, nv)) for _ in model.bodies]
-    body_B6 = [np.empty((n, 6, nu)) for _ in model.bodies]
+    c_n = min(n, CHUNK)
+    body_V = [np.empty((c_n, 6)) for _ in model.bodies]
+    body_Ad = [np.empty((c_n, 6)) for _ in model.bodies]
+    body_J = [np.empty((c_n, 6, nv)) for _ in model.bodies]
+    body_B6 = [np.empty((c_n, 6, nu)) for _ in model.bodies]
+    G_all, zeta_all = np.empty((c_n, m, nu)), np.empty((c_n, m))
+    cparts = [(np.empty((c_n, c.rows.stop - c.rows.start, 6)), np.empty((c_n, c.rows.stop - c.rows.start, 6)),
+               np.empty((c_n, 6, nv)), np.empty((c_n, 6, nv))) for c in model.constraints]
     q_all, v_all = np.empty((n, sk.nq)), np.empty((n, nv))
     f_el = np.zeros((n, nu))
     tau = np.zeros((n, nv)) if need_tau else None
-    if m:
-        G_all, zeta_all = np.empty((n, m, nu)), np.empty((n, m))
-        cparts = [(np.empty((n, c.rows.stop - c.rows.start, 6)), np.empty((n, c.rows.stop - c.rows.start, 6)),
-                   np.empty((n, 6, nv)), np.empty((n, 6, nv))) for c in model.constraints]
-    for k in range(n):
-        tk, y = float(t[k]), Y[k]
-        q, v, _ = kinematics(model, data, tk, y)
-        q_all[k], v_all[k] = q, v
-        for i, b in enumerate(model.bodies):
-            body_V[i][k], body_Ad[i][k] = sk.frame_motion(pd, b.frame)
-            P, A = out["bodies"][b.name]
-            P[k], A[k] = sk.frame_placement(pd, b.frame)
-            J = sk.frame_jacobian(pd, b.frame)
-            body_J[i][k] = J
-            body_B6[i][k] = J @ model.T
-        for name, j in model.joints.items():
-            P, A = out["joints"][name]
-            P[k], A[k] = sk.frame_placement(pd, j.index.frame_id)
-        mk: dict = {}
-        if model.elements:
-            eouts: list = []
-            element_forces(model, data, tk, q, v, f_el[k], mk, eouts)
-            springs, pw, pdiss = _element_records(model, k, tk, q, v, mk, eouts, out, joint_axes,
-                                                  None if tau is None else tau[k], can_energy)
-            E["springs"][k], E["p_work"][k], E["p_diss"][k] = springs, pw, pdiss
-        if m:
-            _, G, zeta, parts = constraint_rows(model, data, mk)
-            G_all[k], zeta_all[k] = G, zeta
-            for c, (G1, G2), (G1s, G2s, J1s, J2s), rec in zip(model.constraints, parts, cparts, out["constraints"]):
-                G1s[k], G2s[k] = G1, G2
-                s1, s2 = mk[c.m1], mk[c.m2]
-                J1s[k], J2s[k] = s1.Jv, s2.Jv
-                rec["p1"][k], rec["p2"][k] = s1.p, s2.p
-        for name, mi in model.points.items():
-            if mi not in mk:
-                mk[mi] = marker_kin(model, data, mi, jacobian=False)
-            out["points"][name][0][k] = mk[mi].p
-    for name, j in model.joints.items():
-        ji = j.index
-        out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
-        out["joint_qv"][name][1][:] = v_all[:, ji.idx_v:ji.idx_v + ji.nv]
     _, Qf_all, _, Qd_all = (x.T for x in model.split(Y.T))
-    for name, mi in model.points.items():
-        mrk = model.markers[mi]
-        out["points"][name][1][:] = 0.0 if mrk.S is None else Qf_all[:, model.bodies[mrk.body].qf] @ mrk.S.T
 
-    def body_terms(i, b, s):
-        """(w, Mb, Qb, B, Ad, A) of body i over the samples s."""
+    def body_terms(i, b, s, c):
+        """(w, Mb, Qb, B, Ad, A) of body i over the samples s (c: their rows in the chunk's arrays)."""
         qf, qdf = Qf_all[s, b.qf], Qd_all[s, b.qf]
-        w = np.concatenate([body_V[i][s], qdf], axis=1)
+        w = np.concatenate([body_V[i][c], qdf], axis=1)
         A = out["bodies"][b.name][1][s]
         Mb, Qb = b.dyn.evaluate_batch(qf, w, None if g is None else g @ A)
-        B = np.concatenate([body_B6[i][s], np.broadcast_to(data.B[i][6:], (len(w),) + data.B[i][6:].shape)], axis=1)
-        return w, Mb, Qb, B, body_Ad[i][s], A
+        B = np.concatenate([body_B6[i][c], np.broadcast_to(data.B[i][6:], (len(w),) + data.B[i][6:].shape)], axis=1)
+        return w, Mb, Qb, B, body_Ad[i][c], A
 
-    udot, lam = np.empty((n, nu)), np.empty((n, m))
     for lo in range(0, n, CHUNK):
         s = slice(lo, min(n, lo + CHUNK))
-        M = np.zeros((s.stop - lo, nu, nu))
+        c = slice(0, s.stop - lo)
+        for k in range(s.start, s.stop):                        # pass 1: per sample
+            tk, y, kc = float(t[k]), Y[k], k - lo
+            q, v, _ = kinematics(model, data, tk, y)
+            q_all[k], v_all[k] = q, v
+            for i, b in enumerate(model.bodies):
+                body_V[i][kc], body_Ad[i][kc] = sk.frame_motion(pd, b.frame)
+                P, A = out["bodies"][b.name]
+                P[k], A[k] = sk.frame_placement(pd, b.frame)
+                J = sk.frame_jacobian(pd, b.frame)
+                body_J[i][kc] = J
+                body_B6[i][kc] = J @ model.T
+            for name, j in model.joints.items():
+                P, A = out["joints"][name]
+                P[k], A[k] = sk.frame_placement(pd, j.index.frame_id)
+            mk: dict = {}
+            if model.elements:
+                eouts: list = []
+                element_forces(model, data, tk, q, v, f_el[k], mk, eouts)
+                springs, pw, pdiss = _element_records(model, k, tk, q, v, mk, eouts, out, joint_axes,
+                                                      None if tau is None else tau[k], can_energy)
+                E["springs"][k], E["p_work"][k], E["p_diss"][k] = springs, pw, pdiss
+            if m:
+                _, G, zeta, parts = constraint_rows(model, data, mk)
+                G_all[kc], zeta_all[kc] = G, zeta
+                for cn, (G1, G2), (G1s, G2s, J1s, J2s), rec in zip(model.constraints, parts, cparts,
+                                                                   out["constraints"]):
+                    G1s[kc], G2s[kc] = G1, G2
+                    s1, s2 = mk[cn.m1], mk[cn.m2]
+                    J1s[kc], J2s[kc] = s1.Jv, s2.Jv
+                    rec["p1"][k], rec["p2"][k] = s1.p, s2.p
+            for name, mi in model.points.items():
+                if mi not in mk:
+                    mk[mi] = marker_kin(model, data, mi, jacobian=False)
+                out["points"][name][0][k] = mk[mi].p
+        M = np.zeros((s.stop - lo, nu, nu))                     # pass 2: the chunk at once
         f = f_el[s].copy()
         for i, b in enumerate(model.bodies):
-            w, Mb, Qb, B, Ad, _ = body_terms(i, b, s)
+            w, Mb, Qb, B, Ad, _ = body_terms(i, b, s, c)
             rb = Qb - _mv(Mb[:, :, :6], Ad)
             M += np.matmul(B.transpose(0, 2, 1), np.matmul(Mb, B))
             f += _mv(B.transpose(0, 2, 1), rb)
         if m:
             Kk = np.zeros((len(f), nu + m, nu + m))
             Kk[:, :nu, :nu] = M
-            Kk[:, :nu, nu:] = -G_all[s].transpose(0, 2, 1)
-            Kk[:, nu:, :nu] = G_all[s]
-            sol = np.linalg.solve(Kk, np.concatenate([f, -zeta_all[s]], axis=1)[:, :, None])[:, :, 0]
-            udot[s], lam[s] = sol[:, :nu], sol[:, nu:]
+            Kk[:, :nu, nu:] = -G_all[c].transpose(0, 2, 1)
+            Kk[:, nu:, :nu] = G_all[c]
+            sol = np.linalg.solve(Kk, np.concatenate([f, -zeta_all[c]], axis=1)[:, :, None])[:, :, 0]
+            udot, lam = sol[:, :nu], sol[:, nu:]
+            for cn, (G1s, G2s, J1s, J2s), rec in zip(model.constraints, cparts, out["constraints"]):
+                lc = lam[:, cn.rows]
+                W1, W2 = _mv(G1s[c].transpose(0, 2, 1), lc), _mv(G2s[c].transpose(0, 2, 1), lc)
+                rec["force"][s], rec["torque"][s] = W1[:, :3], W1[:, 3:]
+                if tau is not None:
+                    tau[s] -= np.matmul(W1[:, None, :], J1s[c])[:, 0] + np.matmul(W2[:, None, :], J2s[c])[:, 0]
         else:
-            udot[s] = np.linalg.solve(M, f[:, :, None])[:, :, 0]
+            udot = np.linalg.solve(M, f[:, :, None])[:, :, 0]
         if not can_energy:
             continue
         for i, b in enumerate(model.bodies):
-            w, Mb, Qb, B, Ad, A = body_terms(i, b, s)
+            w, Mb, Qb, B, Ad, A = body_terms(i, b, s, c)
             qf = Qf_all[s, b.qf]
             E["kinetic"][s] += 0.5 * (w * _mv(Mb, w)).sum(axis=1)
             if b.n_f:
@@ -255,16 +256,16 @@ def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
                 P = out["bodies"][b.name][0][s]
                 E["gravity"][s] -= b.dyn.inv.mass * (P @ g) + ((g @ A) * _moments(b.dyn, qf)).sum(axis=1)
             if tau is not None:
-                wd = _mv(B, udot[s]) + np.concatenate([Ad, np.zeros((len(w), b.n_f))], axis=1)
+                wd = _mv(B, udot) + np.concatenate([Ad, np.zeros((len(w), b.n_f))], axis=1)
                 r = _mv(Mb, wd) - Qb
-                tau[s] += np.matmul(r[:, None, :6], body_J[i][s])[:, 0]
-    for c, (G1s, G2s, J1s, J2s), rec in zip(model.constraints, cparts if m else (), out["constraints"]):
-        lc = lam[:, c.rows]
-        W1 = _mv(G1s.transpose(0, 2, 1), lc)
-        W2 = _mv(G2s.transpose(0, 2, 1), lc)
-        rec["force"][:], rec["torque"][:] = W1[:, :3], W1[:, 3:]
-        if tau is not None:
-            tau -= np.matmul(W1[:, None, :], J1s)[:, 0] + np.matmul(W2[:, None, :], J2s)[:, 0]
+                tau[s] += np.matmul(r[:, None, :6], body_J[i][c])[:, 0]
+    for name, j in model.joints.items():
+        ji = j.index
+        out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
+        out["joint_qv"][name][1][:] = v_all[:, ji.idx_v:ji.idx_v + ji.nv]
+    for name, mi in model.points.items():
+        mrk = model.markers[mi]
+        out["points"][name][1][:] = 0.0 if mrk.S is None else Qf_all[:, model.bodies[mrk.body].qf] @ mrk.S.T
     if not can_energy:
         out["energy"] = None
         out["energy_note"] = "not computed"

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import flexmb
+from flexmb import measure as measure_module
 from flexmb.engine import output_times, preflight
 from flexmb.measure import lean_applies, measure, measure_batched, measure_general, measure_prescribed
 from flexmb.solve.integrate import integrate
@@ -56,12 +57,13 @@ def _close(a, b, what):
     ("shaft_base_fe.yaml", {"solver.t_end": "0.005 s"}),                      # FE rotor (second-order field)
     ("solid_cantilever.yaml", {"solver.t_end": "0.005 s"}),                   # fe_solid, gravity
 ])
-def test_lean_outputs_equal_the_general_path(name, overrides):
+def test_lean_outputs_equal_the_general_path(name, overrides, monkeypatch):
     sc = flexmb.load(str(REPO / "scenarios" / name), overrides=overrides)
     model, _, _, problem, method, _ = preflight(sc)
     assert lean_applies(model), name
     t = output_times(sc.solver.t_end, sc.solver.output_step)
     r = integrate(problem, t, method=method, rtol=sc.solver.rtol, atol=sc.solver.atol)
+    monkeypatch.setattr(measure_module, "CHUNK", 7)              # several chunks of the bodies' terms
     lean, ref = measure_prescribed(model, r.t, r.y), measure_general(model, r.t, r.y)
     _compare(lean, ref)
 
@@ -76,15 +78,18 @@ def test_lean_outputs_equal_the_general_path(name, overrides):
     ("rotor_two_disks.yaml", {"solver.t_end": "0.01 s"}),                     # FE rotor on bearings (prescribed)
     ("stepped_rotor.yaml", {"solver.t_end": "0.002 s"}),                      # damped anisotropic bearings
 ])
-def test_batched_outputs_equal_the_per_sample_path(name, overrides):
+def test_batched_outputs_equal_the_per_sample_path(name, overrides, monkeypatch):
     """The two-pass outputs (``measure_batched``: per sample the kinematics, elements and constraint rows; the
-    bodies' terms and the solves at all samples at once) against ``measure_general`` (one full solve per sample):
-    frames, joints, points, force elements, constraint reactions, driver forces and the energy balance."""
+    bodies' terms and the solves of a chunk of samples at once; chunks of 7 here, several per run, the last one
+    short) against ``measure_general`` (one full solve per sample): frames, joints, points, force elements,
+    constraint reactions, driver forces and the energy balance."""
     sc = flexmb.load(str(REPO / "scenarios" / name), overrides=overrides)
     model, _, _, problem, method, _ = preflight(sc)
     assert not lean_applies(model), name
     t = output_times(sc.solver.t_end, sc.solver.output_step)
     r = integrate(problem, t, method=method, rtol=sc.solver.rtol, atol=sc.solver.atol)
+    monkeypatch.setattr(measure_module, "CHUNK", 7)
+    assert len(r.t) > 2 * 7, len(r.t)
     batched, ref = measure(model, r.t, r.y), measure_general(model, r.t, r.y)
     _compare(batched, ref)
     _compare(measure_batched(model, r.t, r.y, energy=False), measure_general(model, r.t, r.y, energy=False))
