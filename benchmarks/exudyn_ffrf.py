@@ -1,7 +1,8 @@
 """What the two Exudyn races share (benchmarks/race_exudyn.py on the seed shaft, race_exudyn_solid.py on
 flexmb's own solid mesh): the accuracy measure, the exact solution of a reduced FFRF model at constant spin, one
 Exudyn run of an ObjectFFRFreducedOrder (trapezoidal rule with the frame held by constraints, or DOPRI5 with the frame
-on a heavy rigid body), the search for each Exudyn solver's cost at 1e-6, and importing Exudyn."""
+on a heavy rigid body), the search for each Exudyn solver's cost at 1e-6, importing Exudyn, and the start every
+Exudyn race makes (its log, one BLAS thread, the versions line; also race_exudyn_multibody.py)."""
 from __future__ import annotations
 
 import contextlib
@@ -144,6 +145,38 @@ def import_exudyn(log):
         log(f"Exudyn skipped: cannot import it ({type(exc).__name__}: {str(exc)[:100]}); pip install exudyn "
             "(or pip install -e '.[bench]'). Timing flexmb alone.")
         return None, None, ""
+
+
+def log_summary(log, rows, against: str) -> None:
+    """The FFRF races' closing table: per speed Exudyn's trapezoidal and DOPRI5 cost at 1e-6 and their ratios to
+    flexmb (``ratio_trapezoidal``, ``ratio_dopri5``: the integration first, then what ``against`` names)."""
+    log(f"\nsummary: Exudyn CPU s per simulated s at 1e-6; ratios to flexmb's integration / {against}")
+    for r in rows:
+        t, d, rt, rd = r["exudyn"]["trapezoidal"], r["exudyn"]["dopri5"], r["ratio_trapezoidal"], r["ratio_dopri5"]
+        trap = " / ".join([f"{rt[0]:8,.0f}x"] + [f"{x:5,.1f}x" for x in rt[1:]])
+        dopri = " / ".join([f"{rd[0]:6,.0f}x"] + [f"{x:4,.2f}x" for x in rd[1:]])
+        log(f"  {r['rpm']:>5d} rpm: trapezoidal {t['cpu_s_per_simulated_s']:6.1f} s ({t['how'].split(' (')[0]}) "
+            f"{trap};  DOPRI5 {d['cpu_s_per_simulated_s']:5.2f} s ({d['how'].split(' (')[0]}) {dopri}")
+
+
+def ffrf_arguments(doc: str, argv):
+    """The command line of the two FFRF races (``--quick``, ``--full``, ``--json``)."""
+    import argparse
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="2250 rpm only, trapezoidal cost at its 1e-6 step from 0.01 s")
+    ap.add_argument("--full", action="store_true", help="Exudyn's 1 s trapezoidal run at the 1e-6 step at every speed")
+    ap.add_argument("--json", default=None)
+    return ap.parse_args(argv)
+
+
+def start_race():
+    """(log, BLAS limit context, exudyn or None, exudyn.itemInterface or None, the versions line) for a race."""
+    import flexmb
+    log = lambda s="": print(s, flush=True)  # noqa: E731
+    limits = one_blas_thread()
+    exu, eii, who = import_exudyn(log)
+    return log, limits, exu, eii, (f"{who}flexmb {flexmb.__version__}, numpy {np.__version__}, "
+                                   f"python {sys.version.split()[0]}; CPU times")
 
 
 def one_blas_thread():

@@ -26,7 +26,6 @@ output says which numbers are measured and which extrapolated. DOPRI5: the first
 """
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import time
@@ -36,8 +35,8 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import eigsh
 
 sys.path.insert(0, os.path.dirname(__file__))
-from exudyn_ffrf import (DT, Q0, RPM, T_END, TARGET, ExactFFRF, import_exudyn, one_blas_thread,  # noqa: E402
-                         race_solvers, rel_err)
+from exudyn_ffrf import (DT, Q0, RPM, T_END, TARGET, ExactFFRF, ffrf_arguments, log_summary,  # noqa: E402
+                         race_solvers, rel_err, start_race)
 from timing import per_call, write_json  # noqa: E402
 
 import flexmb  # noqa: E402
@@ -152,17 +151,11 @@ def race_exudyn(exu, eii, shaft, cms, rpm, full, quick, log):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="2250 rpm only, trapezoidal cost at its 1e-6 step from 0.01 s")
-    ap.add_argument("--full", action="store_true", help="Exudyn's 1 s trapezoidal run at the 1e-6 step at every speed")
-    ap.add_argument("--json", default=None)
-    args = ap.parse_args(argv)
-    log = lambda s="": print(s, flush=True)  # noqa: E731
-    limits = one_blas_thread()
-    exu, eii, who = import_exudyn(log)
+    args = ffrf_arguments(__doc__, argv)
+    log, limits, exu, eii, versions = start_race()
     if exu is not None:
         from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
-    log(f"{who}flexmb {flexmb.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}; CPU times")
+    log(versions)
     rows = []
     with limits:
         if exu is not None:
@@ -203,12 +196,7 @@ def main(argv=None):
                     f"{dphys:.2f} over 1 s (phase drift from the frequencies above)")
             rows.append(row)
     if exu is not None:
-        log("\nsummary: Exudyn CPU s per simulated s at 1e-6; ratios to flexmb's integration / whole load + simulate")
-        for r in rows:
-            t, d, rt, rd = r["exudyn"]["trapezoidal"], r["exudyn"]["dopri5"], r["ratio_trapezoidal"], r["ratio_dopri5"]
-            log(f"  {r['rpm']:>5d} rpm: trapezoidal {t['cpu_s_per_simulated_s']:6.1f} s ({t['how'].split(' (')[0]}) "
-                f"{rt[0]:8,.0f}x / {rt[1]:5,.1f}x;  DOPRI5 {d['cpu_s_per_simulated_s']:5.2f} s "
-                f"({d['how'].split(' (')[0]}) {rd[0]:6,.0f}x / {rd[1]:4,.2f}x")
+        log_summary(log, rows, "whole load + simulate")
     write_json(args.json, rows)
 
 

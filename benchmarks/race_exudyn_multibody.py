@@ -67,7 +67,7 @@ import numpy as np
 import scipy.sparse as sp
 
 sys.path.insert(0, os.path.dirname(__file__))
-from exudyn_ffrf import import_exudyn, one_blas_thread, rel_err  # noqa: E402
+from exudyn_ffrf import rel_err, start_race  # noqa: E402
 from timing import write_json  # noqa: E402
 
 import flexmb  # noqa: E402
@@ -474,10 +474,8 @@ def main(argv=None):
                     help="also run Exudyn's DOPRI5 with the shaft frame held by CoordinateConstraints")
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
-    log = lambda s="": print(s, flush=True)  # noqa: E731
-    limits = one_blas_thread()
-    exu, eii, who = import_exudyn(log)
-    log(f"{who}flexmb {flexmb.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}; CPU times")
+    log, limits, exu, eii, versions = start_race()
+    log(versions)
     reps_f, reps_x = (1, 1) if args.quick else (3, 2)
     cases = [Crank(0.05 if args.quick else 0.1), Shaft(0.4 if args.quick else 1.6)]
     rows = []

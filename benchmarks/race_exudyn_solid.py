@@ -47,7 +47,6 @@ Build times, measured apart: flexmb's shape set with the cache off (best of 2); 
 """
 from __future__ import annotations
 
-import argparse
 import atexit
 import contextlib
 import os
@@ -59,8 +58,8 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from exudyn_ffrf import (DT, Q0, RPM, T_END, TARGET, ExactFFRF, import_exudyn, one_blas_thread,  # noqa: E402
-                         race_solvers, rel_err)
+from exudyn_ffrf import (DT, Q0, RPM, T_END, TARGET, ExactFFRF, ffrf_arguments, log_summary,  # noqa: E402
+                         race_solvers, rel_err, start_race)
 from timing import per_call, write_json  # noqa: E402
 
 CACHE_DIR = tempfile.mkdtemp(prefix="flexmb_cache_race_")
@@ -223,16 +222,9 @@ def race_exudyn(exu, eii, fe, body, q0, rpm, full, quick, log):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="2250 rpm only, trapezoidal cost at its 1e-6 step from 0.01 s")
-    ap.add_argument("--full", action="store_true", help="Exudyn's 1 s trapezoidal run at the 1e-6 step at every speed")
-    ap.add_argument("--json", default=None)
-    args = ap.parse_args(argv)
-    log = lambda s="": print(s, flush=True)  # noqa: E731
-    limits = one_blas_thread()
-    exu, eii, who = import_exudyn(log)
-    log(f"{who}flexmb {flexmb.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}; CPU times; "
-        f"FLEXMB_CACHE={CACHE_DIR} (fresh)")
+    args = ffrf_arguments(__doc__, argv)
+    log, limits, exu, eii, versions = start_race()
+    log(f"{versions}; FLEXMB_CACHE={CACHE_DIR} (fresh)")
     out = {}
     with limits:
         fe = fe_model()
@@ -308,13 +300,7 @@ def main(argv=None):
             rows.append(row)
         out["rows"] = rows
     if exu is not None:
-        log("\nsummary: Exudyn CPU s per simulated s at 1e-6; ratios to flexmb's integration / whole load + simulate "
-            "(cached body) / whole run with the body rebuilt")
-        for r in rows:
-            t, d, rt, rd = r["exudyn"]["trapezoidal"], r["exudyn"]["dopri5"], r["ratio_trapezoidal"], r["ratio_dopri5"]
-            log(f"  {r['rpm']:>5d} rpm: trapezoidal {t['cpu_s_per_simulated_s']:6.1f} s ({t['how'].split(' (')[0]}) "
-                f"{rt[0]:8,.0f}x / {rt[1]:5,.1f}x / {rt[2]:5,.1f}x;  DOPRI5 {d['cpu_s_per_simulated_s']:5.2f} s "
-                f"({d['how'].split(' (')[0]}) {rd[0]:6,.0f}x / {rd[1]:4,.2f}x / {rd[2]:4,.2f}x")
+        log_summary(log, rows, "whole load + simulate (cached body) / whole run with the body rebuilt")
     write_json(args.json, out)
 
 

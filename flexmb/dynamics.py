@@ -162,7 +162,7 @@ def frame_coefficients(model, data: Data, b) -> np.ndarray:
     sk, pd, g = model.skeleton, data.pin, model.gravity
     V, Ad = sk.frame_motion(pd, b.frame)
     gb = None if g is None else sk.frame_rotation(pd, b.frame).T @ g
-    return LinearFormBody.coefficients(V[:3], V[3:], Ad[:3], Ad[3:], gb)
+    return LinearFormBody.motion_coefficients(V, Ad, gb)
 
 
 def rhs_prescribed(model, data: Data, t: float, y: np.ndarray) -> np.ndarray:
@@ -313,7 +313,7 @@ def accelerations(model, data: Data, t: float, y: np.ndarray, *, keep: bool = Fa
         w[:6] = V
         w[6:] = qdf
         if not b.dyn.free_motion:                  # classical beam: prescribed rows only
-            c = LinearFormBody.coefficients(V[:3], V[3:], Ad[:3], Ad[3:], None if g is None else A.T @ g)
+            c = LinearFormBody.motion_coefficients(V, Ad, None if g is None else A.T @ g)
             f[model.nv_u + b.qf.start:model.nv_u + b.qf.stop] += b.dyn.generalized_force_prescribed(c, qf, qdf)
             M[model.nv_u + b.qf.start:model.nv_u + b.qf.stop, model.nv_u + b.qf.start:model.nv_u + b.qf.stop] += b.dyn.m_ff
             if keep:
@@ -452,14 +452,14 @@ def prescribed_state(model, data: Data):
 
 def rhs_prescribed_lean(model, data: Data):
     """``rhs_prescribed`` without force elements, as one closure: the drivers, one Pinocchio pass, and per
-    flexible body its frame's coefficients (``LinearFormBody.coefficients``, inlined) and one product
+    flexible body its frame's coefficients (``LinearFormBody.motion_coefficients``) and one product
     q̈_f = (c · Z_m) [1, q_f, q̇_f]; a body whose model narrows the admissible frame motion still checks it
     (``check_frame_motion``). Equal to ``rhs_prescribed`` to round-off (tests/test_integrator.py)."""
     from .bodies.ffr import LinearFormBody
     n, sk, pd = model.n_f, model.skeleton, data.pin
     state = prescribed_state(model, data)
     g = model.gravity
-    g_list = None if g is None else [float(x) for x in g]
+    coefficients = LinearFormBody.motion_coefficients
     base_check = LinearFormBody.check_frame_motion
     flex = []
     for b in model.bodies:
@@ -470,7 +470,6 @@ def rhs_prescribed_lean(model, data: Data):
             y1[0] = 1.0
             flex.append((b.frame, b.qf.start, b.qf.stop, nb, b.dyn.Zm, y1, check))
     kinematics, frame_motion, frame_rotation = sk.kinematics, sk.frame_motion, sk.frame_rotation
-    c = [1.0] + [0.0] * 15
 
     def f(t, y):
         kinematics(pd, *state(t, y))
@@ -478,18 +477,9 @@ def rhs_prescribed_lean(model, data: Data):
         out[:n] = y[n:]
         for fid, lo, hi, nb, Zm, y1, check in flex:
             V, Ad = frame_motion(pd, fid)
-            vx, vy, vz, wx, wy, wz = V.tolist()
-            ax, ay, az, ex, ey, ez = Ad.tolist()
-            ax += wy * vz - wz * vy
-            ay += wz * vx - wx * vz
-            az += wx * vy - wy * vx
-            if g_list is not None:
-                gx, gy, gz = (frame_rotation(pd, fid).T @ g).tolist()
-                ax, ay, az = ax - gx, ay - gy, az - gz
-            c[1:] = (ax, ay, az, ex, ey, ez, -(wy * wy + wz * wz), -(wx * wx + wz * wz), -(wx * wx + wy * wy),
-                     wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz)
+            c = coefficients(V, Ad, None if g is None else frame_rotation(pd, fid).T @ g)
             if check is not None:
-                check(np.array(c))
+                check(c)
             y1[1:1 + nb] = y[lo:hi]
             y1[1 + nb:] = y[n + lo:n + hi]
             out[n + lo:n + hi] = (c @ Zm).reshape(nb, 1 + 2 * nb) @ y1

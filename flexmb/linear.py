@@ -191,7 +191,7 @@ class Linearizer:
                 else:
                     self.notes.add(f"gravity left out for body {b.name!r}: it turns relative to the body's "
                                    "frame at this spin (not steady)")
-            out.append(LinearFormBody.coefficients(V[:3], V[3:], Ad[:3], Ad[3:], gb))
+            out.append(LinearFormBody.motion_coefficients(V, Ad, gb))
         return out
 
     def _assemble(self, coeffs) -> tuple[np.ndarray, ...]:

@@ -59,9 +59,8 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
     sk, pd = model.skeleton, data.pin
     n, nv = len(t), sk.nv
     g = model.gravity
-    drivers = model.drivers
     can_energy = bool(energy)
-    need_tau = can_energy and bool(drivers)
+    need_tau = can_energy and bool(model.drivers)
     out = _empty_outputs(model, n)
     frames = {b.name: (np.empty((n, 6)), np.empty((n, 6)), np.empty((n, 6, nv)) if need_tau else None)
               for b in model.bodies}
@@ -99,48 +98,24 @@ def measure_prescribed(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = Tr
         P, A = placed[j.index.frame_id]
         if P is not out["joints"][name][0]:
             out["joints"][name][0][:], out["joints"][name][1][:] = P, A
-    for name, j in model.joints.items():
-        ji = j.index
-        out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
-        out["joint_qv"][name][1][:] = v_all[:, ji.idx_v:ji.idx_v + ji.nv]
     _, Qf_all, _, Qd_all = (x.T for x in model.split(Y.T))          # columns of every sample
-    for name, m in model.points.items():
-        mk = model.markers[m]
-        out["points"][name][1][:] = 0.0 if mk.S is None else Qf_all[:, model.bodies[mk.body].qf] @ mk.S.T
+    _joint_and_point_rows(model, out, q_all, v_all, Qf_all)
     if not can_energy:
-        out["energy"] = None
-        out["energy_note"] = "not computed"
-        return out
-    E = {key: np.zeros(n) for key in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
+        return _without_energy(out)
+    E = _energy_terms(n)
     tau = np.zeros((n, nv)) if need_tau else None
     for b in model.bodies:
         V, Ad, J = frames[b.name]
         P, A = out["bodies"][b.name]
-        dyn = b.dyn
         for lo in range(0, n, CHUNK):
             s = slice(lo, min(n, lo + CHUNK))
             qf, qdf = Qf_all[s, b.qf], Qd_all[s, b.qf]
             w = np.concatenate([V[s], qdf], axis=1)
             gb = None if g is None else g @ A[s]                                  # Aᵀ g per sample
-            Mb, Qb = dyn.evaluate_batch(qf, w, gb)
-            E["kinetic"][s] += 0.5 * (w * _mv(Mb, w)).sum(axis=1)
-            if b.n_f:
-                E["strain"][s] += 0.5 * ((qf @ dyn.inv.k_ff) * qf).sum(axis=1)
-                E["p_diss"][s] -= dyn.damping_power_batch(qf, w)
-            if g is not None:
-                E["gravity"][s] -= dyn.inv.mass * (P[s] @ g) + ((g @ A[s]) * _moments(dyn, qf)).sum(axis=1)
-            if tau is not None:
-                wd = np.concatenate([Ad[s], _qdd(b, V[s], Ad[s], gb, qf, qdf)], axis=1)
-                r = _mv(Mb, wd) - Qb
-                tau[s] += np.matmul(r[:, None, :6], J[s])[:, 0]                    # Jᵀ r[:6] per sample
-    if tau is not None:
-        iv = np.array([i for _, _, i in drivers], int)
-        E["p_work"][:] = (tau[:, iv] * v_all[:, iv]).sum(axis=1)
-        for d, _, i in drivers:
-            out["driver_force"][d.joint][:] = tau[:, i]
-    out["energy"] = energy_balance(t, E)
-    out["energy_quadrature_error"] = quadrature_error(t, E["p_work"] - E["p_diss"])
-    return out
+            Mb, Qb = b.dyn.evaluate_batch(qf, w, gb)
+            wd = None if tau is None else np.concatenate([Ad[s], _qdd(b, V[s], Ad[s], gb, qf, qdf)], axis=1)
+            _body_energy(E, tau, s, b.dyn, g, w, Mb, Qb, qf, P[s], A[s], wd, None if J is None else J[s])
+    return _with_energy(model, out, t, E, tau, v_all)
 
 
 def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True) -> dict:
@@ -158,10 +133,9 @@ def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
     g = model.gravity
     out = _empty_outputs(model, n)
     can_energy = bool(energy)
-    drv_v = np.array([iv for _, _, iv in model.drivers], int)
-    need_tau = can_energy and len(drv_v) > 0
+    need_tau = can_energy and bool(model.drivers)
     joint_axes = _joint_axes(model)
-    E = {key: np.zeros(n) for key in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
+    E = _energy_terms(n)
     c_n = min(n, CHUNK)
     body_V = [np.empty((c_n, 6)) for _ in model.bodies]
     body_Ad = [np.empty((c_n, 6)) for _ in model.bodies]
@@ -223,8 +197,8 @@ def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
                 out["points"][name][0][k] = mk[mi].p
         M = np.zeros((s.stop - lo, nu, nu))                     # pass 2: the chunk at once
         f = f_el[s].copy()
-        for i, b in enumerate(model.bodies):
-            w, Mb, Qb, B, Ad, _ = body_terms(i, b, s, c)
+        terms = [body_terms(i, b, s, c) for i, b in enumerate(model.bodies)]
+        for w, Mb, Qb, B, Ad, _ in terms:
             rb = Qb - _mv(Mb[:, :, :6], Ad)
             M += np.matmul(B.transpose(0, 2, 1), np.matmul(Mb, B))
             f += _mv(B.transpose(0, 2, 1), rb)
@@ -245,20 +219,36 @@ def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
             udot = np.linalg.solve(M, f[:, :, None])[:, :, 0]
         if not can_energy:
             continue
-        for i, b in enumerate(model.bodies):
-            w, Mb, Qb, B, Ad, A = body_terms(i, b, s, c)
-            qf = Qf_all[s, b.qf]
-            E["kinetic"][s] += 0.5 * (w * _mv(Mb, w)).sum(axis=1)
-            if b.n_f:
-                E["strain"][s] += 0.5 * ((qf @ b.dyn.inv.k_ff) * qf).sum(axis=1)
-                E["p_diss"][s] -= b.dyn.damping_power_batch(qf, w)
-            if g is not None:
-                P = out["bodies"][b.name][0][s]
-                E["gravity"][s] -= b.dyn.inv.mass * (P @ g) + ((g @ A) * _moments(b.dyn, qf)).sum(axis=1)
-            if tau is not None:
-                wd = _mv(B, udot) + np.concatenate([Ad, np.zeros((len(w), b.n_f))], axis=1)
-                r = _mv(Mb, wd) - Qb
-                tau[s] += np.matmul(r[:, None, :6], body_J[i][c])[:, 0]
+        for i, (b, (w, Mb, Qb, B, Ad, A)) in enumerate(zip(model.bodies, terms)):
+            wd = None if tau is None else _mv(B, udot) + np.concatenate([Ad, np.zeros((len(w), b.n_f))], axis=1)
+            _body_energy(E, tau, s, b.dyn, g, w, Mb, Qb, Qf_all[s, b.qf], out["bodies"][b.name][0][s], A, wd,
+                         body_J[i][c])
+    _joint_and_point_rows(model, out, q_all, v_all, Qf_all)
+    if not can_energy:
+        return _without_energy(out)
+    return _with_energy(model, out, t, E, tau, v_all)
+
+
+def _energy_terms(n: int) -> dict:
+    """The energies and powers at n samples, zero (``energy_balance`` takes them)."""
+    return {key: np.zeros(n) for key in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
+
+
+def _body_energy(E, tau, s, dyn, g, w, Mb, Qb, qf, P, A, wd, J) -> None:
+    """One body's share, at the samples s, of the kinetic, strain and gravity energies and the damping power
+    (into E), and of the drivers' generalized forces τ += Jᵀ (M̄ ẇ − Q̄)_R (if ``tau``; ẇ = wd, J (n, 6, nv))."""
+    E["kinetic"][s] += 0.5 * (w * _mv(Mb, w)).sum(axis=1)
+    if dyn.n_f:
+        E["strain"][s] += 0.5 * ((qf @ dyn.inv.k_ff) * qf).sum(axis=1)
+        E["p_diss"][s] -= dyn.damping_power_batch(qf, w)
+    if g is not None:
+        E["gravity"][s] -= dyn.inv.mass * (P @ g) + ((g @ A) * _moments(dyn, qf)).sum(axis=1)
+    if tau is not None:
+        tau[s] += np.matmul((_mv(Mb, wd) - Qb)[:, None, :6], J)[:, 0]
+
+
+def _joint_and_point_rows(model, out, q_all, v_all, Qf_all) -> None:
+    """The joints' q, v and the body points' elastic displacements S(P) q_f at every sample."""
     for name, j in model.joints.items():
         ji = j.index
         out["joint_qv"][name][0][:] = q_all[:, ji.idx_q:ji.idx_q + ji.nq]
@@ -266,14 +256,21 @@ def measure_batched(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
     for name, mi in model.points.items():
         mrk = model.markers[mi]
         out["points"][name][1][:] = 0.0 if mrk.S is None else Qf_all[:, model.bodies[mrk.body].qf] @ mrk.S.T
-    if not can_energy:
-        out["energy"] = None
-        out["energy_note"] = "not computed"
-        return out
+
+
+def _without_energy(out) -> dict:
+    out["energy"] = None
+    out["energy_note"] = "not computed"
+    return out
+
+
+def _with_energy(model, out, t, E, tau, v_all) -> dict:
+    """The drivers' power and forces from τ (if computed) and the energy balance of the samples."""
     if tau is not None:
-        E["p_work"] += (tau[:, drv_v] * v_all[:, drv_v]).sum(axis=1)
-        for d, _, iv in model.drivers:
-            out["driver_force"][d.joint][:] = tau[:, iv]
+        iv = np.array([i for _, _, i in model.drivers], int)
+        E["p_work"] += (tau[:, iv] * v_all[:, iv]).sum(axis=1)
+        for d, _, i in model.drivers:
+            out["driver_force"][d.joint][:] = tau[:, i]
     out["energy"] = energy_balance(t, E)
     out["energy_quadrature_error"] = quadrature_error(t, E["p_work"] - E["p_diss"])
     return out
@@ -327,7 +324,7 @@ def measure_general(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True)
     can_energy = energy and all(b.dyn.free_motion for b in model.bodies)
     damped = [np.empty((n, 6 + b.n_f)) if can_energy and b.n_f and (b.dyn.beta or b.dyn.gamma) else None
               for b in model.bodies]
-    E = {k: np.zeros(n) for k in ("kinetic", "strain", "gravity", "springs", "p_work", "p_diss")}
+    E = _energy_terms(n)
     g = model.gravity
     drv_v = np.array([iv for _, _, iv in model.drivers], int)
     joint_axes = _joint_axes(model)

@@ -198,21 +198,23 @@ class LinearFormBody:
         v, w: frame velocity (m/s) and angular velocity (rad/s); dv, dw: their time derivatives
         (Pinocchio's LOCAL spatial acceleration); g_body: gravity in body axes (m/s^2) or None.
         """
+        return LinearFormBody.motion_coefficients(np.concatenate([v, w]), np.concatenate([dv, dw]), g_body)
+
+    @staticmethod
+    def motion_coefficients(V: np.ndarray, Ad: np.ndarray, g_body: np.ndarray | None = None) -> np.ndarray:
+        """``coefficients`` from the 6-vectors V = [v, ω] and Ad = [v̇, ω̇] as Pinocchio gives them."""
         # plain float arithmetic: numpy calls on 3-vectors cost ~1-5 us each, this is the time loop
-        vx, vy, vz = v.tolist()
-        wx, wy, wz = w.tolist()
-        ax, ay, az = dv.tolist()
+        vx, vy, vz, wx, wy, wz = V.tolist()
+        ax, ay, az, ex, ey, ez = Ad.tolist()
         ax += wy * vz - wz * vy
         ay += wz * vx - wx * vz
         az += wx * vy - wy * vx
         if g_body is not None:
             gx, gy, gz = g_body.tolist()
             ax, ay, az = ax - gx, ay - gy, az - gz
-        ex, ey, ez = dw.tolist()
-        c = np.array([1.0, ax, ay, az, ex, ey, ez,
-                      -(wy * wy + wz * wz), -(wx * wx + wz * wz), -(wx * wx + wy * wy),
-                      wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz])
-        return c
+        return np.array([1.0, ax, ay, az, ex, ey, ez,
+                         -(wy * wy + wz * wz), -(wx * wx + wz * wz), -(wx * wx + wy * wy),
+                         wx * wy, wx * wz, wy * wz, 2.0 * wx, 2.0 * wy, 2.0 * wz])
 
     @staticmethod
     def coefficients_batch(V: np.ndarray, Ad: np.ndarray, g_body: np.ndarray | None = None) -> np.ndarray:
