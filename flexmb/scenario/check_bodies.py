@@ -397,6 +397,7 @@ class BodyChecks(Checker):
         except OSError as exc:
             self.err(p, f"expected a readable mesh file, got {value!r} ({exc.strerror}: {path})")
             return None
+        self.ctx.inputs[path] = digest
         from ..errors import ModelError
         from ..meshes import build_mesh
         spec = SolidMesh("file", file=path, digest=digest)

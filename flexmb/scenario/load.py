@@ -69,6 +69,7 @@ def load_scenario(path, overrides=None) -> Scenario:
     except (OSError, UnicodeDecodeError) as e:
         raise ScenarioError([f"{source}: cannot read scenario file: {_reason(e)}"]
                             + ctx.lines()) from None
+    ctx.read(source, text)
     try:
         tree, marks = parse_text(text, file=source)
     except YamlSourceError as e:
@@ -93,7 +94,7 @@ def load_scenario(path, overrides=None) -> Scenario:
         raise ScenarioError(ctx.lines())
     resolved = yaml.dump(tree, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False,
                          allow_unicode=True)
-    return _replace(scenario, source=source, resolved_yaml=resolved)
+    return _replace(scenario, source=source, resolved_yaml=resolved, inputs=ctx.input_files())
 
 
 # --------------------------------------------------------------------------- helpers
@@ -131,6 +132,17 @@ class _Context:
         self.marks: dict[Path, Mark] = {}
         self.problems: list[tuple[tuple, str]] = []
         self._files: dict[str, int] = {source: 0}
+        self.inputs: dict[str, str] = {}
+
+    def read(self, path: str, content) -> None:
+        """Record a file the scenario read (``content``: its text or bytes), by its SHA-256."""
+        import hashlib
+        data = content.encode("utf-8") if isinstance(content, str) else content
+        self.inputs[os.path.abspath(path)] = hashlib.sha256(data).hexdigest()
+
+    def input_files(self) -> tuple:
+        """((absolute path, sha256), ...) of every file read, sorted by path."""
+        return tuple(sorted(self.inputs.items()))
 
     def _rank(self, file: str | None, line: int, col: int) -> tuple:
         if file is None:
@@ -304,6 +316,7 @@ def _include_models(tree: dict, ctx: _Context) -> set:
             ctx.report(p, f"cannot read model file '{rel}' ({display}): {_reason(e)}")
             broken.add(name)
             continue
+        ctx.read(file_path, text)
         try:
             mtree, mmarks = parse_text(text, file=display)
         except YamlSourceError as e:

@@ -529,6 +529,7 @@ class Scenario:
     constraints: dict[str, ConstraintSpec] = field(default_factory=dict)
     forces: dict[str, ForceSpec] = field(default_factory=dict)
     dask_scheduler: str | None = None   # ``dask: {scheduler: ...}``: where ``flexmb sweep`` runs its cases
+    inputs: tuple = ()                  # ((path, sha256 of its bytes), ...): every file the scenario read
 
 
 def coordinate_names(modes: BeamModes) -> tuple[str, ...]:
