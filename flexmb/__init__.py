@@ -14,11 +14,22 @@ from ._version import __version__  # noqa: F401
 from .errors import FlexmbError, ModelError, ScenarioError, SimulationFailed, SolverError  # noqa: F401
 
 
+def _submodules() -> frozenset:
+    """The names of flexmb's own modules and packages (``linear``, ``sweeps``, ``shapes``, ...)."""
+    import pkgutil
+    return frozenset(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
+
+
 def __getattr__(name):
-    """``flexmb.Results``, imported when first asked for (``flexmb --help`` and ``check`` need no results)."""
+    """``flexmb.Results`` and every submodule (``flexmb.linear.unbalance_response``, ``flexmb.sweeps``, ...),
+    imported when first asked for: ``flexmb --help`` and ``check`` import none of them, and a documented call
+    such as ``flexmb.linear.unbalance_response(sc, speeds)`` works after a plain ``import flexmb``."""
     if name == "Results":
         from .results import Results
         return Results
+    if name in _submodules():
+        import importlib
+        return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
