@@ -102,6 +102,12 @@ def read_mesh(path: str):
         raise ModelError("mesh files need meshio (pip install meshio)") from exc
     import contextlib
     import io
+
+    from .files import MESH_LIMIT, InputFileError, check_regular
+    try:
+        check_regular(path, "a mesh file", MESH_LIMIT)   # a FIFO, a device or a huge file: never handed to meshio
+    except InputFileError as exc:
+        raise ModelError(f"cannot read the mesh file {path}: {exc}") from None
     said = io.StringIO()
     try:
         with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):

@@ -34,7 +34,9 @@ class Field:
     required : the key must be given; default : the value when absent (SI), None for 'no value';
     check : 'positive' or 'nonnegative' for quantities; choices : for CHOICE;
     world : a BODY key may name 'world'; of : for POINT, the sibling BODY key the point is on;
-    size : 1 or 3 for SIGNAL; doc : one line for messages and docs.
+    size : 1 or 3 for SIGNAL; doc : one line for messages and docs;
+    body_unit : for a joint-relative ``unit`` ('joint_force_or_torque', ...), the ``Kind`` it has when the
+    element acts on a body instead of a joint (a ``torque`` on a body: N m); None: the key needs the joint.
     """
     kind: FieldKind
     unit: Kind | None = None
@@ -46,6 +48,7 @@ class Field:
     of: str | None = None
     size: int = 1
     doc: str = ""
+    body_unit: Kind | None = None
 
 
 def quantity(unit: Kind, *, required=False, default=None, check=None, doc="") -> Field:

@@ -35,7 +35,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["Kind", "ureg", "to_si", "vector_to_si", "expected", "show_value"]
+__all__ = ["Kind", "ureg", "to_si", "vector_to_si", "expected", "show_value", "show_text", "PLAUSIBLE"]
 
 
 @lru_cache(maxsize=1)
@@ -224,23 +224,94 @@ def expected(kind: Kind | str, qualifier: str = "") -> str:
     return f"{_article(words)} (e.g. '{info.example}')"
 
 
-def show_value(value) -> str:
-    """The value as the user wrote it, quoted, for messages: ``'2250 kg'``, ``'-0.02'``,
-    ``'true'``, ``'null'``, ``'[1, 2]'``."""
+SHOW_LIMIT = 80
+"""Most characters of a value that a message quotes (``show_value``, ``show_text``); longer text is cut
+with its length said, so that a file that is not what it should be is never echoed whole."""
+
+
+def _escape(text: str) -> str:
+    """Non-printable characters (newlines, tabs, NUL, other control and format characters) as Python
+    escapes, so that a quoted value stays one printable line."""
+    if text.isprintable():
+        return text
+    out = []
+    for ch in text:
+        if ch.isprintable():
+            out.append(ch)
+        else:
+            r = repr(ch)[1:-1]
+            out.append(r if r.startswith("\\") else f"\\u{ord(ch):04x}")
+    return "".join(out)
+
+
+def show_text(text, limit: int = SHOW_LIMIT) -> str:
+    """``text`` (any value, as ``str``) printable and at most ``limit`` characters (then
+    ``'...' (N characters)``), unquoted: for names and paths inside messages."""
+    text = str(text)
+    n = len(text)
+    short = _escape(text[:limit + 1])
+    if n > limit or len(short) > limit:
+        return short[:limit] + f"... ({n} characters)"
+    return short
+
+
+def _render(value, out: list, budget: list) -> None:
+    """Append the text of ``value`` to ``out``, stopping once ``budget[0]`` characters are spent."""
+    if budget[0] <= 0:
+        return
     if isinstance(value, bool):
         text = "true" if value else "false"
     elif value is None:
         text = "null"
     elif isinstance(value, str):
-        text = value
+        text = value[:budget[0] + 1]
     elif isinstance(value, float):
         text = repr(value)
     elif isinstance(value, dict):
-        text = "{" + ", ".join(f"{k}: {show_value(v)[1:-1]}" for k, v in value.items()) + "}"
+        out.append("{")
+        budget[0] -= 1
+        for i, (k, v) in enumerate(value.items()):
+            if budget[0] <= 0:
+                return
+            if i:
+                out.append(", ")
+                budget[0] -= 2
+            _render(k, out, budget)
+            out.append(": ")
+            budget[0] -= 2
+            _render(v, out, budget)
+        out.append("}")
+        budget[0] -= 1
+        return
     elif isinstance(value, (list, tuple)):
-        text = "[" + ", ".join(show_value(v)[1:-1] for v in value) + "]"
+        out.append("[")
+        budget[0] -= 1
+        for i, v in enumerate(value):
+            if budget[0] <= 0:
+                return
+            if i:
+                out.append(", ")
+                budget[0] -= 2
+            _render(v, out, budget)
+        out.append("]")
+        budget[0] -= 1
+        return
     else:
-        text = str(value)
+        text = str(value)[:budget[0] + 1]
+    out.append(text)
+    budget[0] -= len(text)
+
+
+def show_value(value, limit: int = SHOW_LIMIT) -> str:
+    """The value as the user wrote it, quoted, for messages: ``'2250 kg'``, ``'-0.02'``,
+    ``'true'``, ``'null'``, ``'[1, 2]'``; non-printable characters escaped and at most ``limit``
+    characters of it (``'root:x:0:0:...' (1432 characters)`` for a longer string)."""
+    out: list = []
+    _render(value, out, [limit + 1])
+    text = _escape("".join(out))
+    if len(text) > limit:
+        full = f" ({len(value)} characters)" if isinstance(value, str) else ""
+        return f"'{text[:limit]}...'{full}"
     return f"'{text}'"
 
 

@@ -8,6 +8,7 @@ import numpy as np
 
 from .. import schema as S
 from ..schema import Field, FieldKind
+from ..units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 
@@ -15,7 +16,8 @@ from .base import ZERO3, FORCES, ForceElement
 class Torque(ForceElement):
     FIELDS = {"body": S.body(required=False), "at": S.point("body"),
               "joint": S.joint(required=False),
-              "torque": Field(FieldKind.SIGNAL, "joint_force_or_torque", required=True, size=0),
+              "torque": Field(FieldKind.SIGNAL, "joint_force_or_torque", required=True, size=0,
+                              body_unit=Kind.TORQUE),
               "axes": S.choice(("world", "body"), default="world")}
     POINTS = (("body", "at"),)
     JOINT = "joint"

@@ -6,10 +6,27 @@ returns None on failure, so that validation goes on and collects every problem.
 from __future__ import annotations
 
 import difflib
+import re
 
 import numpy as np
 
-from ..units import Kind, expected, show_value, to_si
+from ..units import Kind, expected, show_text, show_value, to_si
+
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
+"""The one pattern of every name a scenario gives (bodies, joints, force elements, constraints, recorded
+points): it becomes an HDF5 group (``/forces/<name>``), a file name (``plots/<name>_...png``) and a
+``--set`` key segment, so no '/', '.', '..', space or control character, and not empty."""
+
+NAME_RULE = "letters, digits, '_' or '-', starting with a letter or '_'"
+
+SCENARIO_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")
+"""A scenario's ``name``: the output folder's name (a '.' allowed inside, never first: no '..')."""
+
+
+def valid_name(name) -> bool:
+    """Whether ``name`` is a valid name of a body, joint, force element, constraint or point (``NAME``)."""
+    return isinstance(name, str) and NAME.match(name) is not None
+
 
 ABSENT = object()
 """Marks a key that is not in its mapping (distinct from an explicit ``null``)."""
@@ -32,8 +49,8 @@ def unknown_message(what: str, word, valid, label: str = "valid") -> str:
     valid = [str(v) for v in valid]
     close = suggest(word, valid)
     hint = f"; did you mean '{close}'? " if close else "; "
-    shown = word if isinstance(word, str) else show_value(word)[1:-1]
-    return f"unknown {what} '{shown}'{hint}{label}: {', '.join(valid) or '(none)'}"
+    shown = f"'{show_text(word)}'" if isinstance(word, str) else show_value(word)
+    return f"unknown {what} {shown}{hint}{label}: {', '.join(valid) or '(none)'}"
 
 
 class Checker:
@@ -94,6 +111,13 @@ class Checker:
             self.err(path, f"expected a mapping of {what} names, got {show_value(value)}")
             return None
         return value
+
+    def check_name(self, path, name, what: str) -> bool:
+        """Whether the name ``name`` (a key at ``path``) of a ``what`` follows ``NAME``; else reported."""
+        if valid_name(name):
+            return True
+        self.err(path, f"expected a {what} name of {NAME_RULE}, got {show_value(name)}", key=True)
+        return False
 
     def qty(self, path, value, kind, *, check=None, default=ABSENT):
         if value is ABSENT:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..units import Kind, show_value
+from ..units import Kind, show_text, show_value
 from .check import ABSENT, Checker
 from .spec import (FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary,
                    Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk,
@@ -391,11 +391,11 @@ class BodyChecks(Checker):
         mark, _ = self.ctx.mark_of(tuple(p))
         base = os.path.dirname(os.path.abspath(mark.file)) if mark is not None and mark.override is None else os.getcwd()
         path = os.path.normpath(os.path.join(base, os.path.expanduser(value)))
+        from ..files import MESH_LIMIT, InputFileError, read_bytes
         try:
-            with open(path, "rb") as fh:
-                digest = hashlib.sha256(fh.read()).hexdigest()
-        except OSError as exc:
-            self.err(p, f"expected a readable mesh file, got {value!r} ({exc.strerror}: {path})")
+            digest = hashlib.sha256(read_bytes(path, "a mesh file", MESH_LIMIT)).hexdigest()
+        except InputFileError as exc:
+            self.err(p, f"expected a readable mesh file, got {show_value(value)} ({exc}: {show_text(path)})")
             return None
         self.ctx.inputs[path] = digest
         from ..errors import ModelError

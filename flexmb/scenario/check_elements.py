@@ -93,13 +93,17 @@ class ElementChecks(Checker):
         return None
 
     # ------------------------------------------------------------------ generic fields
-    def fields(self, p, raw, fields: dict[str, Field], *, fixed_keys=(), units=None):
+    def fields(self, p, raw, fields: dict[str, Field], *, fixed_keys=(), units=None, joint_key=None):
         """Validate mapping ``raw`` at path p against ``fields`` (plus ``fixed_keys`` checked by the
-        caller); returns the dict of SI values, or None if any key failed."""
+        caller); returns the dict of SI values, or None if any key failed (always with a problem reported,
+        here or at the joint ``joint_key`` names). ``units``: what the joint-relative units mean (the
+        joint's); without them a key in such a unit takes its ``body_unit`` when no joint is named."""
         m = self.mapping(p, raw, (*fixed_keys, *fields))
         if m is None:
             return None
-        units = units or {}
+        units = dict(units or {})
+        if not units and not (joint_key and joint_key in m):       # acting on a body, not on a joint
+            units = {f.unit: f.body_unit for f in fields.values() if _joint_relative(f.unit) and f.body_unit}
         out, ok = {}, True
         # bodies first: points depend on them
         order = sorted(fields, key=lambda k: fields[k].kind is FieldKind.POINT)
@@ -116,7 +120,10 @@ class ElementChecks(Checker):
                     out[key] = f.default
                 continue
             if _joint_relative(f.unit) and f.unit not in units:
-                ok = False           # its unit follows a joint that is itself in error (reported there)
+                ok = False
+                if not (joint_key and joint_key in m):      # otherwise the joint is in error (reported there)
+                    self.err(q, f"in the units of a joint's coordinate; expected '{joint_key or 'joint'}' "
+                                f"(the joint it acts on), got none", key=True)
                 continue
             v = self.field(q, m[key], f, out, units, m)
             if v is None:
@@ -260,6 +267,8 @@ class ElementChecks(Checker):
         out = {}
         for name, item in (raw or {}).items():
             p = ("constraints", name)
+            if not self.check_name(p, name, "constraint"):
+                continue
             m = self.mapping(p, item, CONSTRAINT_KEYS, ("type", "body1", "body2"))
             if m is None:
                 continue
@@ -308,6 +317,8 @@ class ElementChecks(Checker):
         out = {}
         for name, item in (raw or {}).items():
             p = ("forces", name)
+            if not self.check_name(p, name, "force element"):
+                continue
             if not isinstance(item, dict):
                 self.err(p, f"expected a mapping (keys: type, ...), got {show_value(item)}")
                 continue
@@ -324,7 +335,7 @@ class ElementChecks(Checker):
                 js = self.joint_specs[item[jkey]]
                 if js is not None and js.type.scalar:
                     units = joint_units(js.type)
-            values = self.fields(p, item, cls.FIELDS, fixed_keys=("type",), units=units)
+            values = self.fields(p, item, cls.FIELDS, fixed_keys=("type",), units=units, joint_key=jkey)
             if values is None:
                 continue
             bad = False
@@ -371,6 +382,8 @@ class ElementChecks(Checker):
         out = {}
         for name, item in pts.items():
             q = p + (name,)
+            if not self.check_name(q, name, "point"):
+                continue
             m = self.mapping(q, item, POINT_KEYS, ("body",))
             if m is None or "body" not in m:
                 continue

@@ -24,7 +24,8 @@ from collections.abc import Mapping
 import yaml
 
 from ..errors import ScenarioError
-from ..units import show_value
+from ..files import YAML_LIMIT, InputFileError, read_bytes
+from ..units import show_text, show_value
 from .spec import Scenario
 from .validate import TOP_KEYS, Validator
 from .yamlsrc import Mark, YamlSourceError, parse_text
@@ -64,12 +65,9 @@ def load_scenario(path, overrides=None) -> Scenario:
     ctx = _Context(source)
     ovs = _parse_overrides(overrides, ctx)
     try:
-        with open(source, encoding="utf-8") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as e:
-        raise ScenarioError([f"{source}: cannot read scenario file: {_reason(e)}"]
-                            + ctx.lines()) from None
-    ctx.read(source, text)
+        text = _read_yaml(source, "a scenario file", ctx)
+    except InputFileError as e:
+        raise ScenarioError([f"{show_text(source)}: cannot read scenario file: {e}"] + ctx.lines()) from None
     try:
         tree, marks = parse_text(text, file=source)
     except YamlSourceError as e:
@@ -92,15 +90,69 @@ def load_scenario(path, overrides=None) -> Scenario:
     scenario = Validator(ctx, broken).scenario(tree)
     if ctx.problems:
         raise ScenarioError(ctx.lines())
+    check_complete(tree, scenario, source)
     resolved = yaml.dump(tree, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False,
                          allow_unicode=True)
     return _replace(scenario, source=source, resolved_yaml=resolved, inputs=ctx.input_files())
 
 
+# --------------------------------------------------------------------------- nothing dropped
+
+class LoaderBug(AssertionError):
+    """An entry of the scenario file vanished from the ``Scenario`` without a problem reported: a bug in
+    flexmb's validator (not bad input), so the CLI's 'internal error' (exit 1), never a silent run."""
+
+
+def _names(x) -> list:
+    return list(x) if isinstance(x, dict) else []
+
+
+def check_complete(tree: dict, sc: Scenario | None, source: str = "the scenario") -> None:
+    """The loader's invariant, checked after a validation that reported no problem: every body, joint,
+    driver, constraint, force element, recorded point and initial state named in the (merged) tree, and
+    every top-level section given, is in the ``Scenario``. Raises ``LoaderBug`` naming what is missing."""
+    if sc is None:
+        raise LoaderBug("flexmb bug: the scenario validator returned nothing and reported no problem")
+    lost = []
+
+    def same(group, given, kept):
+        lost.extend(f"{group}.{n}" for n in given if n not in kept)
+
+    same("bodies", _names(tree.get("bodies")), sc.bodies)
+    same("joints", _names(tree.get("joints")), sc.joints)
+    same("drivers", _names(tree.get("drivers")), sc.drivers)
+    same("constraints", _names(tree.get("constraints")), sc.constraints)
+    same("forces", _names(tree.get("forces")), sc.forces)
+    outputs = tree.get("outputs")
+    same("outputs.points", _names(outputs.get("points")) if isinstance(outputs, dict) else [],
+         sc.outputs.points if sc.outputs is not None else {})
+    same("initial", _names(tree.get("initial")), {**sc.initial_bodies, **sc.initial_joints})
+    for key, kept in (("solver", sc.solver), ("outputs", sc.outputs), ("gravity", sc.gravity),
+                      ("modes", sc.modes)):
+        if tree.get(key) is not None and kept is None:
+            lost.append(key)
+    if lost:
+        raise LoaderBug(f"flexmb bug: {', '.join(lost)} given in {show_text(source)} but dropped by the "
+                        f"validator without a problem reported")
+
+
 # --------------------------------------------------------------------------- helpers
 
-def _reason(e: Exception) -> str:
-    return e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+def _one_line(text: str) -> str:
+    return text if text.isprintable() else show_text(text, limit=max(len(text), 1) * 8)
+
+
+def _read_yaml(path: str, what: str, ctx) -> str:
+    """The text of a scenario or model file (a regular file of at most ``YAML_LIMIT`` bytes, UTF-8),
+    recorded in ``ctx.inputs``; ``InputFileError`` (one line) otherwise."""
+    data = read_bytes(path, what, YAML_LIMIT)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise InputFileError(f"expected {what} in UTF-8 text, got the byte 0x{data[e.start]:02x} at offset "
+                             f"{e.start}") from None
+    ctx.read(path, data)
+    return text
 
 
 def _replace(sc: Scenario, **kw) -> Scenario:
@@ -180,7 +232,9 @@ class _Context:
         self.problems.append((self._rank(file, line, col), text))
 
     def lines(self) -> list[str]:
-        return [t for _, t in sorted(self.problems, key=lambda p: p[0])]
+        """The problems in file order, each one printable line (a safety net: a message that quotes a
+        name or path with a newline or control character in it keeps to its line)."""
+        return [_one_line(t) for _, t in sorted(self.problems, key=lambda p: p[0])]
 
 
 # --------------------------------------------------------------------------- overrides
@@ -310,13 +364,11 @@ def _include_models(tree: dict, ctx: _Context) -> set:
         file_path = os.path.join(base, rel)
         display = os.path.normpath(file_path)
         try:
-            with open(file_path, encoding="utf-8") as f:
-                text = f.read()
-        except (OSError, UnicodeDecodeError) as e:
-            ctx.report(p, f"cannot read model file '{rel}' ({display}): {_reason(e)}")
+            text = _read_yaml(file_path, "a model file", ctx)
+        except InputFileError as e:
+            ctx.report(p, f"cannot read model file {show_value(rel)} ({show_text(display)}): {e}")
             broken.add(name)
             continue
-        ctx.read(file_path, text)
         try:
             mtree, mmarks = parse_text(text, file=display)
         except YamlSourceError as e:

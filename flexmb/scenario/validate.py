@@ -2,7 +2,6 @@
 initial state, solver, outputs; bodies in ``check_bodies``)."""
 from __future__ import annotations
 
-import re
 
 import numpy as np
 
@@ -10,14 +9,12 @@ from ..drivers import DRIVERS
 from ..units import Kind, show_value, speeds_to_si
 from . import spec
 from ..rotations import exp3
-from .check import ABSENT, suggest, unknown_message
+from .check import ABSENT, SCENARIO_NAME, suggest, unknown_message
 from .check_bodies import BodyChecks
 from .check_elements import ElementChecks, joint_units
 from .spec import (FRAMES, SOLVER_METHODS, BodyInitial, BodyKind, BodySpec, DriverSpec, FreeJointInitial,
                    JointSpec, JointType, OutputsSpec, Scenario, ScalarJointInitial, SolverSpec)
 
-_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
-_SCENARIO_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")
 
 TOP_KEYS = ("name", "description", "bodies", "joints", "constraints", "forces", "drivers", "initial",
             "solver", "outputs", "gravity", "modes", "dask")
@@ -35,7 +32,7 @@ class Validator(BodyChecks, ElementChecks):
     def scenario(self, tree: dict) -> Scenario | None:
         top = self.mapping((), tree, TOP_KEYS, ("name", "bodies", "joints", "solver"))
         get = top.get
-        name = self.string(("name",), get("name", ABSENT), pattern=_SCENARIO_NAME,
+        name = self.string(("name",), get("name", ABSENT), pattern=SCENARIO_NAME,
                            what="a scenario name (letters, digits, '_', '-', '.'), "
                                 "used as the output folder name")
         desc = get("description", ABSENT)
@@ -101,14 +98,13 @@ class Validator(BodyChecks, ElementChecks):
         return mark.where(key=found == tuple(path))
 
     def check_names(self, bodies_raw, joints_raw):
-        rule = "letters, digits, '_' or '-', starting with a letter or '_'"
-        for group, names in (("bodies", bodies_raw), ("joints", joints_raw)):
+        for group, names, what in (("bodies", bodies_raw, "body"), ("joints", joints_raw, "joint")):
             for n in names:
                 if n == "world":
                     self.err((group, n), "'world' is reserved for the fixed world frame; "
                                          "expected another name", key=True)
-                elif not _NAME.match(n):
-                    self.err((group, n), f"expected a name of {rule}, got '{n}'", key=True)
+                else:
+                    self.check_name((group, n), n, what)
         for n in joints_raw:
             if n in bodies_raw:
                 self.err(("joints", n), f"joint name '{n}' is also a body name; bodies and "

@@ -4,10 +4,22 @@ PyYAML's ``compose`` gives nodes with marks; this module turns them into plain d
 and scalars (PyYAML's safe types) and records, for every key path (a tuple of mapping keys
 and list indices), the file, line and column (1-based) of the value and of its key.
 Mapping keys are kept as the text the user wrote (``y.1``, ``1`` and ``on`` stay strings).
+
+Before any node or Python object is built, the text's events are scanned once (``scan``) and refused,
+one line each with ``file:line:col``, if they hold
+
+- a tag other than YAML's standard safe ones (``SAFE_TAGS``: ``!!str``, ``!!int``, ``!!float``,
+  ``!!bool``, ``!!null``, ``!!seq``, ``!!map``, ``!!timestamp`` and the non-specific ``!``):
+  ``!!python/object/apply:...``, ``!!binary``, ``!!set`` or a local ``!tag`` would otherwise be
+  constructed as something else or silently read as a plain value;
+- more than ``MAX_NODES`` nodes once every alias is expanded (a "billion laughs" file of nested aliases
+  is refused after a few thousand events, before it can grow), or nesting deeper than ``MAX_DEPTH``.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import gc
 
 import yaml
 from yaml.constructor import ConstructorError, SafeConstructor
@@ -58,6 +70,39 @@ def _yaml_error_line(file: str, err: yaml.YAMLError) -> str:
     return f"{file}:{mark.line + 1}:{mark.column + 1}: {text}"
 
 
+def _scan_events(events, where, problems: list) -> None:
+    count = 0
+    sizes: dict[str, int] = {}              # anchor -> nodes it stands for
+    open_: list[tuple[str | None, int]] = []  # per open collection: (its anchor, the count before it)
+    for ev in events:
+        if isinstance(ev, yaml.AliasEvent):
+            count += sizes.get(ev.anchor, 1)   # an alias of an open anchor is recursive (the builder says so)
+        elif isinstance(ev, (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+            tag = ev.tag
+            if tag is not None and tag not in SAFE_TAGS and len(problems) < 20:
+                problems.append(f"{where(ev)}: unsupported YAML tag '{_shown_tag(tag)}': expected a plain "
+                                f"value (tags other than the standard !!str, !!int, !!float, !!bool, !!null, "
+                                f"!!seq, !!map, !!timestamp are not read)")
+            if isinstance(ev, yaml.ScalarEvent):
+                count += 1
+                if ev.anchor is not None:
+                    sizes[ev.anchor] = 1
+            else:
+                open_.append((ev.anchor, count))
+                count += 1
+                if len(open_) > MAX_DEPTH:
+                    raise YamlSourceError([f"{where(ev)}: expected YAML nested at most {MAX_DEPTH} levels "
+                                           f"deep, got deeper"])
+        elif isinstance(ev, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+            anchor, before = open_.pop()
+            if anchor is not None:
+                sizes[anchor] = count - before
+        if count > MAX_NODES:
+            raise YamlSourceError([f"{where(ev)}: expected at most {MAX_NODES} YAML values (lists, mappings "
+                                   f"and scalars, each alias counted as what it repeats), got more: a file this "
+                                   f"large (or aliases nested this deep) is not a scenario"])
+
+
 class _Builder:
     def __init__(self, file: str, override: str | None):
         self.file = file
@@ -91,6 +136,11 @@ class _Builder:
             except ConstructorError as e:
                 self.problems.append(f"{self.where(node)}: unsupported YAML value: {e.problem}")
                 return None
+            except ValueError as e:            # e.g. an integer of more than 4300 digits
+                from ..units import show_value
+                self.problems.append(f"{self.where(node)}: expected a number of at most 4300 digits or a "
+                                     f"string, got {show_value(node.value)} ({str(e).split(':')[0]})")
+                return None
         self._active.add(id(node))
         try:
             if isinstance(node, SequenceNode):
@@ -121,6 +171,47 @@ class _Builder:
 
 _FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
+MAX_NODES = 200_000
+"""Most YAML nodes (scalars, lists, mappings) in one file, every alias counted as the nodes it stands for
+(building one takes about 12 us and 0.8 kB with its source mark: the limit keeps a file under about 3 s and
+200 MB; a force table of 50 000 samples of 3 values is 200 000 nodes)."""
+
+MAX_DEPTH = 64
+"""Deepest nesting of lists and mappings in one file (the shipped scenarios nest 8 deep)."""
+
+_STD = "tag:yaml.org,2002:"
+SAFE_TAGS = frozenset({"!", *(_STD + t for t in ("str", "int", "float", "bool", "null", "seq", "map",
+                                                  "timestamp"))})
+"""The explicit tags accepted: YAML's standard safe scalar and collection tags and the non-specific ``!``."""
+
+
+def _shown_tag(tag: str) -> str:
+    from ..units import show_text
+    return show_text("!!" + tag[len(_STD):] if tag.startswith(_STD) else tag, limit=60)
+
+
+def scan(text: str, *, file: str, override: str | None = None) -> None:
+    """Refuse unknown tags, more than ``MAX_NODES`` nodes (aliases expanded) or more than ``MAX_DEPTH``
+    levels, from the parser's events (no nodes built). Raises ``YamlSourceError`` (one line per problem,
+    at most 20); a syntax error is left to the composer, which reports it."""
+    problems: list[str] = []
+
+    def where(ev) -> str:
+        if override is not None:
+            return f"--set {override}"
+        m = ev.start_mark
+        return f"{file}:{m.line + 1}:{m.column + 1}"
+
+    for loader in (_FAST_LOADER, yaml.SafeLoader):
+        try:
+            _scan_events(yaml.parse(text, Loader=loader), where, problems)
+            break
+        except yaml.YAMLError:       # libyaml stops at its own limits (nesting) before our checks saw enough
+            problems.clear()         # events: the Python parser (not recursive) reads on; a syntax error is
+            continue                 # left to the composer, which reports it with its position
+    if problems:
+        raise YamlSourceError(problems)
+
 
 def parse_text(text: str, *, file: str, override: str | None = None):
     """Parse one YAML document.
@@ -129,6 +220,7 @@ def parse_text(text: str, *, file: str, override: str | None = None):
     (relative to the document root, ``()`` for the root) to its ``Mark``.
     Raises ``YamlSourceError`` on a syntax error, with ``file:line:col`` of the problem.
     """
+    scan(text, file=file, override=override)
     try:
         try:                                    # libyaml when present (the same nodes and marks, faster);
             node = yaml.compose(text, Loader=_FAST_LOADER)
@@ -142,7 +234,13 @@ def parse_text(text: str, *, file: str, override: str | None = None):
     if node is None:
         return None, {(): Mark(file, 1, 1, override=override)}
     b = _Builder(file, override)
-    tree = b.build(node, ())
+    enabled = gc.isenabled()
+    gc.disable()                 # the builder makes only acyclic objects; collections would make it quadratic
+    try:
+        tree = b.build(node, ())
+    finally:
+        if enabled:
+            gc.enable()
     if b.problems:
         raise YamlSourceError(b.problems)
     return tree, b.marks

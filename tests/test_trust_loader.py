@@ -1,0 +1,358 @@
+"""The scenario loader cannot drop, mis-read or choke on input (issue "Trust: nothing silently dropped,
+nothing escapes, nothing hangs", the loader's items).
+
+Each test writes its own small scenario into ``tmp_path``. Inputs that made the old loader read for ever
+or grow without bound (``/dev/zero``, a FIFO, a billion-laughs file) are loaded in a child process with a
+time and memory limit, so that a regression fails the test instead of hanging the suite.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from flexmb.errors import ScenarioError
+from flexmb.scenario import load_scenario
+
+ROTOR = """\
+name: t
+bodies:
+  rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}
+joints:
+  spin: {type: revolute, axis: x, parent: world, child: rotor}
+solver: {t_end: 0.5 s, output_step: 0.05 s}
+"""
+
+
+def write(tmp_path, text, name="s.yaml"):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text))
+    return str(path)
+
+
+def problems(path, overrides=None) -> list[str]:
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path, overrides)
+    lines = info.value.problems
+    for line in lines:
+        assert "\n" not in line and line.isprintable(), line
+    return lines
+
+
+def one(path, overrides=None) -> str:
+    lines = problems(path, overrides)
+    assert len(lines) == 1, lines
+    return lines[0]
+
+
+def child_load(path, *, timeout=30.0, memory=1 << 30):
+    """Load ``path`` in a child process limited to ``timeout`` s and ``memory`` bytes of address space;
+    returns (exit code, stderr). 2: a ScenarioError (its lines on stderr); 0: loaded."""
+    code = textwrap.dedent(f"""
+        import resource, sys
+        resource.setrlimit(resource.RLIMIT_AS, ({memory}, {memory}))
+        from flexmb.errors import ScenarioError
+        from flexmb.scenario import load_scenario
+        try:
+            load_scenario({str(path)!r})
+        except ScenarioError as e:
+            print(e, file=sys.stderr)
+            sys.exit(2)
+    """)
+    try:
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"loading {path} did not finish within {timeout} s")
+    return r.returncode, r.stderr
+
+
+# --------------------------------------------------------------------------- 1: nothing dropped
+
+def test_torque_on_a_body_is_kept(tmp_path):
+    path = write(tmp_path, ROTOR + "forces:\n  push: {type: torque, body: rotor, torque: [0.2 N*m, 0, 0], "
+                                   "axes: world}\n")
+    sc = load_scenario(path)
+    assert list(sc.forces) == ["push"]
+    np.testing.assert_array_equal(sc.forces["push"].params["torque"](0.0), [0.2, 0.0, 0.0])
+
+
+def test_torque_on_a_body_spins_it_up_as_T_over_I(tmp_path):
+    """An undriven revolute joint about x under a body torque of 0.2 N m, I_xx = 0.01 kg m^2: angular
+    acceleration T/I = 20 rad/s^2, so v(t) = 20 t and q(t) = 10 t^2 (closed form). The integrator's rtol is
+    1e-8 on a polynomial solution: 1e-7 relative bounds it with margin."""
+    from flexmb.engine import simulate
+    path = write(tmp_path, ROTOR + "forces:\n  push: {type: torque, body: rotor, torque: [0.2 N*m, 0, 0]}\n")
+    res = simulate(load_scenario(path))
+    t = res.time
+    np.testing.assert_allclose(res.joints["spin"].v[:, 0], 20.0 * t, rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(res.joints["spin"].q[:, 0], 10.0 * t ** 2, rtol=1e-7, atol=1e-9)
+
+
+def test_torque_on_a_free_body_spins_it_about_a_principal_axis(tmp_path):
+    """A free rigid body with principal moments (0.02, 0.03, 0.04) kg m^2 at rest, under a constant world
+    torque T along z (its largest principal axis, so it stays a pure spin): ω = T t / I_zz (closed form,
+    Euler's equations with ω parallel to a principal axis). Tolerance as above."""
+    from flexmb.engine import simulate
+    path = write(tmp_path, """\
+        name: t
+        bodies:
+          box: {kind: rigid, mass: 2 kg, inertia: [0.02, 0.03, 0.04]}
+        joints:
+          float: {type: free, parent: world, child: box}
+        forces:
+          turn: {type: torque, body: box, torque: [0, 0, 0.4 N*m]}
+        solver: {t_end: 0.5 s, output_step: 0.05 s}
+        """)
+    res = simulate(load_scenario(path))
+    w = res.joints["float"].v[:, 3:]               # angular velocity, body axes (z stays z: pure spin)
+    np.testing.assert_allclose(w[:, 2], 0.4 / 0.04 * res.time, rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(w[:, :2], 0.0, atol=1e-9)
+
+
+def test_joint_unit_without_a_joint_is_reported(tmp_path, monkeypatch):
+    """A key in a joint-relative unit on an element that names no joint is an error, not a silent drop
+    (a torque has a body meaning, N m; a field without one needs its joint)."""
+    from flexmb.elements.torque import Torque
+    from flexmb.schema import Field, FieldKind
+    fields = dict(Torque.FIELDS)
+    fields["torque"] = Field(FieldKind.SIGNAL, "joint_force_or_torque", required=True, size=0)
+    monkeypatch.setattr(Torque, "FIELDS", fields)
+    path = write(tmp_path, ROTOR + "forces:\n  push: {type: torque, body: rotor, torque: [0.2 N*m, 0, 0]}\n")
+    msg = one(path)
+    assert re.match(r".*s\.yaml:8:\d+: forces\.push\.torque: in the units of a joint's coordinate; expected "
+                    r"'joint'", msg), msg
+
+
+def test_a_validator_that_drops_an_entry_is_a_bug_not_a_silent_run(tmp_path, monkeypatch):
+    """The loader's invariant: an entry that vanishes without a problem raises ``LoaderBug``."""
+    from flexmb.scenario.check_elements import ElementChecks
+    from flexmb.scenario.load import LoaderBug
+    path = write(tmp_path, ROTOR + "forces:\n  push: {type: torque, body: rotor, torque: [0.2 N*m, 0, 0]}\n"
+                                   "outputs: {points: {tip: {body: rotor}}}\n")
+    load_scenario(path)
+    monkeypatch.setattr(ElementChecks, "forces", lambda self, raw: {})
+    with pytest.raises(LoaderBug, match=r"forces\.push given in .*s\.yaml but dropped"):
+        load_scenario(path)
+    monkeypatch.undo()
+    monkeypatch.setattr(ElementChecks, "output_points", lambda self, p, raw: {})
+    with pytest.raises(LoaderBug, match=r"outputs\.points\.tip"):
+        load_scenario(path)
+
+
+def test_the_cli_calls_a_dropped_entry_an_internal_error(tmp_path):
+    """Through the CLI a ``LoaderBug`` is exit 1 ('internal error'), never exit 0."""
+    path = write(tmp_path, ROTOR + "forces:\n  push: {type: torque, body: rotor, torque: [0.2 N*m, 0, 0]}\n")
+    code = ("import sys; from flexmb.scenario.check_elements import ElementChecks;"
+            "ElementChecks.forces = lambda self, raw: {};"
+            "from flexmb.cli import main; sys.exit(main(['check', sys.argv[1]]))")
+    r = subprocess.run([sys.executable, "-c", code, path], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
+    assert "dropped by the validator" in r.stderr
+
+
+# --------------------------------------------------------------------------- 3: names
+
+@pytest.mark.parametrize("group, text", [
+    ("forces", "forces:\n  '{n}': {{type: torque, body: rotor, torque: [0.2 N*m, 0, 0]}}\n"),
+    ("constraints", "constraints:\n  '{n}': {{type: spherical, body1: rotor, body2: world}}\n"),
+    ("outputs.points", "outputs: {{points: {{'{n}': {{body: rotor}}}}}}\n"),
+    ("bodies", None),
+    ("joints", None),
+])
+@pytest.mark.parametrize("name", ["/escaped", "a/b", "..", "time.x", "a b", "", "x\ty"])
+def test_every_name_follows_the_one_pattern(tmp_path, group, text, name):
+    if group == "bodies":
+        src = ROTOR.replace("rotor:", f"'{name}':", 1).replace("child: rotor", f"child: '{name}'")
+    elif group == "joints":
+        src = ROTOR.replace("spin:", f"'{name}':")
+    else:
+        src = ROTOR + text.format(n=name)
+    lines = problems(write(tmp_path, src))
+    want = {"bodies": "body", "joints": "joint", "forces": "force element", "constraints": "constraint",
+            "outputs.points": "point"}[group]
+    assert any(f"expected a {want} name of letters, digits, '_' or '-', starting with a letter or '_'" in x
+               for x in lines), lines
+
+
+def test_the_shipped_names_pass_and_the_pattern_is_one():
+    from flexmb.scenario import check
+    assert check.valid_name("left_bearing-2") and not check.valid_name("a.b")
+    import flexmb.scenario.validate as v
+    assert not hasattr(v, "_NAME")             # the body/joint pattern lives in check.NAME only
+
+
+# --------------------------------------------------------------------------- 4: bounded, printable excerpts
+
+def test_a_model_file_that_is_not_yaml_is_quoted_short(tmp_path):
+    other = tmp_path / "passwd"
+    other.write_text("".join(f"user{i}:x:{i}:{i}::/home/user{i}:/bin/bash\n" for i in range(40)))
+    path = write(tmp_path, ROTOR.replace("rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}",
+                                         "rotor: {model: passwd}"))
+    msg = one(path)
+    assert "expected a mapping of body keys" in msg
+    assert len(msg) < 400 and "user39" not in msg and f"({len(other.read_text().rstrip())} characters)" in msg
+
+
+def test_show_value_is_bounded_and_printable():
+    from flexmb.units import SHOW_LIMIT, show_text, show_value
+    assert show_value("a\nb\x00c\u200b") == "'a\\nb\\x00c\\u200b'"
+    long = show_value("x" * 5000)
+    assert long == "'" + "x" * SHOW_LIMIT + "...' (5000 characters)"
+    assert len(show_value(list(range(10 ** 6)))) < SHOW_LIMIT + 10
+    assert show_value([1, "2 m", {"a": None}]) == "'[1, 2 m, {a: null}]'"
+    assert show_text("k\ney" * 100).endswith("... (400 characters)")
+
+
+def test_keys_with_control_characters_stay_on_one_line(tmp_path):
+    path = write(tmp_path, ROTOR.replace("solver: {", 'solver: {"t_end\\nx\\u0007": 1, '))
+    msg = one(path)
+    assert "unknown key 't_end\\nx\\x07'" in msg
+
+
+# --------------------------------------------------------------------------- 5: tags
+
+@pytest.mark.parametrize("tagged, tag", [
+    ("!!python/object/apply:os.system ['true']", "!!python/object/apply:os.system"),
+    ("!!python/name:os.system", "!!python/name:os.system"),
+    ("!!binary aGVsbG8=", "!!binary"),
+    ("!!set {a: null}", "!!set"),
+    ("!mytag x", "!mytag"),
+])
+def test_unknown_tags_are_refused_with_their_place(tmp_path, tagged, tag):
+    path = write(tmp_path, ROTOR.replace("name: t", f"name: t\ndescription: {tagged}"))
+    msg = one(path)
+    assert msg.startswith(f"{path}:2:14: unsupported YAML tag '{tag}'"), msg
+
+
+def test_standard_tags_stay_accepted(tmp_path):
+    path = write(tmp_path, ROTOR.replace("name: t", "name: !!str t\ndescription: !!str 12")
+                 .replace("output_step: 0.05 s", "output_step: !!float 0.05"))
+    sc = load_scenario(path)
+    assert sc.description == "12" and sc.solver.output_step == 0.05
+
+
+# --------------------------------------------------------------------------- 6: sizes
+
+def test_billion_laughs_is_refused_before_it_grows(tmp_path):
+    lines = ["lol0: &a0 [x, x, x, x, x, x, x, x, x]"]
+    lines += [f"lol{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 9)}]" for i in range(1, 9)]
+    path = write(tmp_path, ROTOR + "\n".join(lines) + "\n")
+    code, err = child_load(path, timeout=30, memory=1 << 30)
+    assert code == 2, err
+    assert re.search(r"s\.yaml:\d+:\d+: expected at most 200000 YAML values", err), err
+
+
+def test_deep_nesting_is_refused(tmp_path):
+    path = write(tmp_path, ROTOR + "description: " + "[" * 5000 + "]" * 5000 + "\n")
+    code, err = child_load(path)
+    assert code == 2 and "nested at most 64 levels" in err, err
+
+
+def test_large_file_is_refused_by_its_size(tmp_path):
+    from flexmb.files import YAML_LIMIT
+    path = tmp_path / "big.yaml"
+    path.write_text(ROTOR + "# " + "x" * YAML_LIMIT + "\n")
+    msg = one(str(path))
+    assert msg == (f"{path}: cannot read scenario file: expected a scenario file of at most 4 MiB, "
+                   f"got {(path.stat().st_size / 2 ** 20):.1f} MiB")
+
+
+def test_a_huge_integer_is_one_line(tmp_path):
+    path = write(tmp_path, ROTOR.replace("mass: 1 kg", "mass: " + "9" * 5000))
+    assert "expected a number of at most 4300 digits or a string" in one(path)
+
+
+# --------------------------------------------------------------------------- 7: regular files only
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero")
+def test_dev_zero_as_the_scenario(tmp_path):
+    code, err = child_load("/dev/zero", timeout=30)
+    assert code == 2 and err.strip() == ("/dev/zero: cannot read scenario file: expected a scenario file "
+                                         "(a regular file), got a character device"), err
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero")
+def test_dev_zero_as_a_model_file(tmp_path):
+    path = write(tmp_path, ROTOR.replace("rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}",
+                                         "rotor: {model: /dev/zero}"))
+    code, err = child_load(path, timeout=30)
+    assert code == 2 and "bodies.rotor.model: cannot read model file '/dev/zero' (/dev/zero): expected a model " \
+                         "file (a regular file), got a character device" in err, err
+
+
+def solid(mesh: str) -> str:
+    return f"""\
+        name: s
+        bodies:
+          block:
+            kind: flexible
+            material: {{youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}}
+            shapes:
+              fe_solid:
+                mesh: {{file: {mesh}}}
+                supports: [{{at: [0, 0, 0], radius: 1 mm}}]
+                reduction: {{method: free_interface, modes: 2}}
+        joints:
+          root: {{type: fixed, parent: world, child: block}}
+        solver: {{t_end: 0.1 s, output_step: 0.01 s}}
+        """
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero")
+def test_dev_zero_as_a_mesh_file(tmp_path):
+    (tmp_path / "zero.msh").symlink_to("/dev/zero")
+    path = write(tmp_path, solid("zero.msh"))
+    code, err = child_load(path, timeout=30)
+    assert code == 2 and "expected a readable mesh file, got 'zero.msh' (expected a mesh file (a regular " \
+                         "file), got a character device" in err, err
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+@pytest.mark.parametrize("where", ["scenario", "model", "mesh"])
+def test_a_fifo_is_refused_at_once(tmp_path, where):
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    if where == "scenario":
+        path = str(fifo)
+    elif where == "model":
+        path = write(tmp_path, ROTOR.replace("rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}",
+                                             "rotor: {model: pipe.yaml}"))
+    else:
+        path = write(tmp_path, solid("pipe.yaml"))
+    code, err = child_load(path, timeout=30)
+    assert code == 2 and "got a FIFO (named pipe)" in err, err
+
+
+def test_a_directory_is_refused(tmp_path):
+    (tmp_path / "models").mkdir()
+    path = write(tmp_path, ROTOR.replace("rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}",
+                                         "rotor: {model: models}"))
+    assert "(a regular file), got a directory" in one(path)
+    assert "got a directory" in one(str(tmp_path / "models"))
+
+
+def test_mesh_reader_refuses_a_device_itself():
+    """``flexmb.meshes.read_mesh`` (reached without the loader, e.g. from a built ``SolidMesh``) checks
+    the file too: meshio is never handed a device."""
+    from flexmb.errors import ModelError
+    from flexmb.meshes import read_mesh
+    with pytest.raises(ModelError, match=r"cannot read the mesh file /dev/zero: expected a mesh file \(a regular "
+                                         r"file\), got a character device"):
+        read_mesh("/dev/zero")
+
+
+def test_inputs_still_record_every_file(tmp_path):
+    (tmp_path / "m.yaml").write_text("kind: rigid\nmass: 1 kg\ninertia: [0.01, 0.02, 0.02]\n")
+    path = write(tmp_path, ROTOR.replace("rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}",
+                                         "rotor: {model: m.yaml}"))
+    import hashlib
+    sc = load_scenario(path)
+    got = dict(sc.inputs)
+    assert got[os.path.abspath(path)] == hashlib.sha256(open(path, "rb").read()).hexdigest()
+    assert got[str(tmp_path / "m.yaml")] == hashlib.sha256((tmp_path / "m.yaml").read_bytes()).hexdigest()
