@@ -47,8 +47,9 @@ def _stiffening_hint(b) -> str:
 
 
 def small_deflection_warnings(model, results) -> list[str]:
-    """One line per flexible body whose elastic displacement exceeds SMALL_DEFLECTION of its length."""
-    out = []
+    """One line per flexible body whose elastic displacement exceeds SMALL_DEFLECTION of its length (after the
+    scenario loader's own warnings, ``Scenario.warnings``)."""
+    out = list(getattr(model.scenario, "warnings", ()))
     t = np.asarray(results.time, float)
     for b in model.bodies:
         br = results.bodies[b.name]

@@ -10,7 +10,27 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 
+import numpy as np
+
 from .units import Kind
+
+SIGNED_KINDS = frozenset({Kind.STIFFNESS, Kind.DAMPING, Kind.ROTATIONAL_STIFFNESS, Kind.ROTATIONAL_DAMPING})
+"""Kinds of coefficient that store or dissipate energy: a negative one (or a matrix whose symmetric part is
+not positive semidefinite) feeds energy in and destabilises the system. The validator refuses it unless the
+element says ``allow_negative: true`` (then it warns)."""
+
+PSD_TOLERANCE = 1e-12
+"""Relative tolerance of ``indefinite``: eigenvalues of the symmetric part down to −1e-12 times the largest
+|eigenvalue| count as zero (round-off of a matrix written as a rotated diagonal one)."""
+
+
+def indefinite(M) -> np.ndarray | None:
+    """The eigenvalues of the symmetric part of the 3 x 3 (or scalar) ``M`` if it is not positive
+    semidefinite, else None. A skew (circulatory, cross-coupled) part does not count."""
+    A = np.atleast_2d(np.asarray(M, float))
+    ev = np.linalg.eigvalsh(0.5 * (A + A.T))
+    scale = float(np.max(np.abs(ev))) if ev.size else 0.0
+    return ev if ev.size and ev[0] < -PSD_TOLERANCE * scale else None
 
 
 class FieldKind(StrEnum):

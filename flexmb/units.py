@@ -117,6 +117,23 @@ _KINDS: dict[Kind, _KindInfo] = {
     Kind.DIMENSIONLESS: _KindInfo("dimensionless number", "1e-9", "", ""),
 }
 
+PLAUSIBLE: dict[Kind, tuple[float, float]] = {
+    Kind.LENGTH: (1e-30, 1e6), Kind.TIME: (1e-30, 1e7), Kind.ANGLE: (0.0, 1e6),
+    Kind.ANGULAR_SPEED: (1e-30, 1e7), Kind.FREQUENCY: (1e-30, 1e9), Kind.RATE: (1e-30, 1e9),
+    Kind.VELOCITY: (1e-30, 1e6), Kind.ACCELERATION: (1e-30, 1e9), Kind.PRESSURE: (1e-30, 1e13),
+    Kind.DENSITY: (1e-30, 1e6), Kind.MASS: (1e-30, 1e9), Kind.INERTIA: (1e-60, 1e21), Kind.FORCE: (1e-30, 1e12),
+    Kind.TORQUE: (1e-30, 1e12), Kind.STIFFNESS: (1e-30, 1e15), Kind.DAMPING: (1e-30, 1e12),
+    Kind.ROTATIONAL_STIFFNESS: (1e-30, 1e15), Kind.ROTATIONAL_DAMPING: (1e-30, 1e12),
+    Kind.AREA: (1e-60, 1e12), Kind.SECOND_MOMENT: (1e-120, 1e24), Kind.DIMENSIONLESS: (0.0, 1e12),
+}
+"""The range of |value| (SI) accepted for each kind (0 always is). The upper ends are far beyond any machine
+(1000 km, 116 days, 1e7 rad/s = 1e8 rpm, 1e9 kg, 1e13 Pa: ten times diamond's modulus): past them the
+model's float64 algebra (lengths to the 4th and 5th power in the beam integrals, mass matrices mixing
+m L^2 with m, the integrator's step against t_end) overflows or loses every digit — a length of 1e300 m or
+1 parsec made a singular system instead of a message. The lower ends only keep powers of a value away from
+underflow; a tiny value that is representable but cannot be resolved (a length of 1e-30 m) is refused by the
+work estimate with its reason."""
+
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*\Z", re.S)
 
 
@@ -244,6 +261,11 @@ def _escape(text: str) -> str:
     return "".join(out)
 
 
+def label(kind: Kind | str) -> str:
+    """The words for a kind in messages: ``'stiffness'``, ``'rotational damping coefficient'``."""
+    return _KINDS[Kind(kind)].label
+
+
 def show_text(text, limit: int = SHOW_LIMIT) -> str:
     """``text`` (any value, as ``str``) printable and at most ``limit`` characters (then
     ``'...' (N characters)``), unquoted: for names and paths inside messages."""
@@ -368,7 +390,7 @@ def to_si(value, kind: Kind | str) -> float:
     if isinstance(value, (int, float)):
         if not math.isfinite(value):
             raise fail()
-        return float(value)
+        return _in_range(float(value), kind, value)
     if not isinstance(value, str):
         raise fail()
     m = _NUMBER.match(value)
@@ -379,7 +401,7 @@ def to_si(value, kind: Kind | str) -> float:
     if not unit_text:
         if not math.isfinite(magnitude):
             raise fail()
-        return magnitude
+        return _in_range(magnitude, kind, value)
     try:
         si = _fast_si(magnitude, unit_text, kind)
     except _Refused:
@@ -388,7 +410,20 @@ def to_si(value, kind: Kind | str) -> float:
         si = _pint_si(magnitude, unit_text, kind, fail)
     if not math.isfinite(si):
         raise fail()
-    return si
+    return _in_range(si, kind, value)
+
+
+def _in_range(si: float, kind: Kind, value) -> float:
+    lo, hi = PLAUSIBLE[kind]
+    a = abs(si)
+    if a == 0.0 or lo <= a <= hi:
+        return si
+    unit = _KINDS[kind].si_unit
+    u = f" {unit}" if unit else ""
+    span = f"{lo:.0e}{u} to {hi:.0e}{u}" if lo else f"at most {hi:.0e}{u}"
+    shown = show_value(value) + ("" if isinstance(value, (int, float)) else f" (= {si:.4g}{u})")
+    raise ValueError(f"expected {expected(kind)} of magnitude {span} (or 0; outside it the model's float64 "
+                     f"algebra overflows or loses its digits), got {shown}")
 
 
 def _pint_si(magnitude: float, unit_text: str, kind: Kind, fail) -> float:

@@ -356,3 +356,149 @@ def test_inputs_still_record_every_file(tmp_path):
     got = dict(sc.inputs)
     assert got[os.path.abspath(path)] == hashlib.sha256(open(path, "rb").read()).hexdigest()
     assert got[str(tmp_path / "m.yaml")] == hashlib.sha256((tmp_path / "m.yaml").read_bytes()).hexdigest()
+
+
+# --------------------------------------------------------------------------- 2: stiffness and damping signs
+
+BUSH = "forces:\n  k: {{type: bushing, body1: rotor, body2: world, {keys}}}\n"
+
+
+@pytest.mark.parametrize("keys, key, what", [
+    ("stiffness: [800 N/m, -800 N/m, 800 N/m]", "stiffness", "a stiffness matrix whose symmetric part"),
+    ("stiffness: '-800 N/m'", "stiffness", "a stiffness matrix whose symmetric part"),
+    ("stiffness: [[800, 900, 0], [900, 800, 0], [0, 0, 1]]", "stiffness", "a stiffness matrix"),
+    ("stiffness: 1, damping: [1, -0.1, 1]", "damping", "a damping coefficient matrix"),
+    ("stiffness: 1, rotational_stiffness: [[1, 2, 0], [2, 1, 0], [0, 0, 1]]", "rotational_stiffness",
+     "a rotational stiffness matrix"),
+    ("stiffness: 1, rotational_damping: -0.5", "rotational_damping", "a rotational damping coefficient matrix"),
+])
+def test_negative_bushing_coefficients_are_refused(tmp_path, keys, key, what):
+    msg = one(write(tmp_path, ROTOR + BUSH.format(keys=keys)))
+    assert f"forces.k.{key}: expected {what}" in msg and "allow_negative: true" in msg, msg
+
+
+def test_negative_spring_and_speed_table_are_refused(tmp_path):
+    src = ROTOR + ("forces:\n  s: {type: spring_damper, body1: rotor, body2: world, at2: [1, 0, 0], stiffness: -5}\n"
+                   "  d: {type: spring_damper, body1: rotor, body2: world, at2: [1, 0, 0], stiffness: 5, "
+                   "damping: -1}\n"
+                   "  t: {type: bushing, body1: rotor, body2: world, stiffness: [1, 1000, 1000],\n"
+                   "      table: {speeds: [0, 100], kyz: [0, 2000], kzy: [0, 2000]}}\n"
+                   "  c: {type: bushing, body1: rotor, body2: world, stiffness: [1, 1000, 1000],\n"
+                   "      table: {speeds: [0, 100], cyy: [1, -1]}}\n")
+    lines = problems(write(tmp_path, src))
+    assert len(lines) == 4, lines
+    assert "forces.s.stiffness: expected a nonnegative stiffness (e.g. '800 N/m'), got '-5'" in lines[0]
+    assert "forces.d.damping: expected a nonnegative damping coefficient" in lines[1]
+    assert "forces.t.table: expected stiffness coefficients whose symmetric part is positive semidefinite at " \
+           "every speed, got eigenvalues [-1.e+03  1.e+00  3.e+03] at 100 rad/s" in lines[2]
+    assert "forces.c.table: expected damping coefficients" in lines[3] and "at 100 rad/s" in lines[3]
+
+
+def test_cross_coupled_bearing_with_a_psd_symmetric_part_stays_valid(tmp_path):
+    """k_yz = −k_zy (circulatory) with a PSD diagonal, and a table whose cross terms stay below the
+    diagonal: valid, no warning."""
+    sc = load_scenario(write(tmp_path, ROTOR + BUSH.format(
+        keys="stiffness: [[1e6, 0, 0], [0, 1e6, 5e6], [0, -5e6, 1e6]], damping: [[0, 0, 0], [0, 10, 3], "
+             "[0, 3, 10]], table: {speeds: [0, 100], kyz: [0, 5e5], kzy: [0, 5e5]}")))
+    assert list(sc.forces) == ["k"] and sc.warnings == ()
+
+
+def test_allow_negative_accepts_with_a_warning(tmp_path):
+    sc = load_scenario(write(tmp_path, ROTOR + BUSH.format(
+        keys="stiffness: [800 N/m, -800 N/m, 800 N/m], allow_negative: true")))
+    assert sc.forces["k"].params["stiffness"][1, 1] == -800.0
+    assert len(sc.warnings) == 1 and re.match(r".*s\.yaml:8:\d+: forces\.k\.stiffness: '\[800 N/m, -800 N/m, "
+                                              r"800 N/m\]' \(eigenvalues of its symmetric part \[-800\.  800\.  800\.\]\): not "
+                                              r"positive semidefinite, accepted by allow_negative: true",
+                                              sc.warnings[0]), sc.warnings
+    assert "expected true or false" in one(write(tmp_path, ROTOR + BUSH.format(
+        keys="stiffness: 1, allow_negative: yes please")))
+    assert "unknown key 'allow_negative'" in one(write(tmp_path, ROTOR + "forces:\n  push: {type: torque, "
+                                                 "body: rotor, torque: [0.2, 0, 0], allow_negative: true}\n"))
+
+
+def test_the_loader_warnings_reach_the_results(tmp_path):
+    from flexmb.engine import simulate
+    path = write(tmp_path, ROTOR.replace("t_end: 0.5 s", "t_end: 0.1 s") + BUSH.format(
+        keys="stiffness: [1 N/m, -1 N/m, 1 N/m], allow_negative: true"))
+    res = simulate(load_scenario(path))
+    assert any("accepted by allow_negative" in w for w in res.warnings), res.warnings
+
+
+# --------------------------------------------------------------------------- 8: magnitudes and singular inertia
+
+@pytest.mark.parametrize("override, key, shown", [
+    ("bodies.rotor.mass=1e300", "bodies.rotor.mass", "'1e300' (= 1e+300 kg)"),
+    ("bodies.rotor.com=[1 parsec, 0, 0]", "bodies.rotor.com.0", "'1 parsec' (= 3.086e+16 m)"),
+    ("solver.t_end=1e9 s", "solver.t_end", "'1e9 s' (= 1e+09 s)"),
+])
+def test_magnitudes_outside_the_stated_range(tmp_path, override, key, shown):
+    from flexmb.units import PLAUSIBLE, Kind
+    msg = one(write(tmp_path, ROTOR), [override])
+    kind = {"mass": Kind.MASS, "com": Kind.LENGTH, "t_end": Kind.TIME}[key.split(".")[2 if "bodies" in key else 1]]
+    lo, hi = PLAUSIBLE[kind]
+    assert msg.startswith(f"--set {override.split('=')[0]}: ") or msg.startswith("--set ")
+    assert f"of magnitude {lo:.0e}" in msg and f"to {hi:.0e}" in msg and f"got {shown}" in msg, msg
+
+
+def test_a_parsec_in_the_file_names_its_place(tmp_path):
+    path = write(tmp_path, ROTOR.replace("mass: 1 kg", "mass: 1 kg, com: [1 parsec, 0, 0]"))
+    msg = one(path)
+    assert re.match(rf"{re.escape(path)}:3:\d+: bodies\.rotor\.com\.0: expected a length", msg), msg
+
+
+def test_time_range_is_documented_and_bounds_t_end(tmp_path):
+    from flexmb.units import PLAUSIBLE, Kind
+    assert PLAUSIBLE[Kind.TIME][1] == 1e7
+    msg = one(write(tmp_path, ROTOR.replace("t_end: 0.5 s", "t_end: 1e9 s")))
+    assert re.match(r".*s\.yaml:6:\d+: solver\.t_end: expected a time", msg), msg
+
+
+def test_output_step_longer_than_t_end_names_its_place(tmp_path):
+    msg = one(write(tmp_path, ROTOR.replace("output_step: 0.05 s", "output_step: 1 s")))
+    assert re.match(r".*s\.yaml:6:\d+: solver\.output_step: expected a time step no longer than t_end", msg), msg
+
+
+@pytest.mark.parametrize("inertia, com, axis, ok", [
+    ("[0, 0.02, 0.02]", "[0, 0, 0]", "x", False),
+    ("[0, 0, 0]", "[0, 0, 0]", "x", False),
+    ("[0, 0.02, 0.02]", "[0, 0.1, 0]", "x", True),       # the offset com gives m r^2 = 0.01 kg m^2
+    ("[0, 0.02, 0.02]", "[0, 0, 0]", "y", True),
+    ("[0.01, 0.01, 0]", "[0, 0, 0]", "[0, 0, 1]", False),
+])
+def test_zero_inertia_about_a_free_revolute_axis(tmp_path, inertia, com, axis, ok):
+    src = ROTOR.replace("inertia: [0.01, 0.02, 0.02]", f"inertia: {inertia}, com: {com}").replace(
+        "axis: x", f"axis: {axis}")
+    path = write(tmp_path, src)
+    if ok:
+        load_scenario(path)
+        return
+    msg = one(path)
+    assert re.match(rf"{re.escape(path)}:3:\d+: bodies\.rotor\.inertia: expected a moment of inertia about the "
+                    r"axis \[.*\] of joint 'spin' \(revolute, undriven", msg), msg
+    # driven, the rotation is prescribed: valid
+    load_scenario(path, ["drivers.spin.speed=10 rad/s"])
+
+
+def test_zero_inertia_on_a_free_joint(tmp_path):
+    src = ROTOR.replace("inertia: [0.01, 0.02, 0.02]", "inertia: [0, 0.02, 0.02]").replace(
+        "{type: revolute, axis: x, parent: world, child: rotor}", "{type: free, parent: world, child: rotor}")
+    msg = one(write(tmp_path, src))
+    assert re.match(r".*s\.yaml:3:\d+: bodies\.rotor\.inertia: expected principal moments all greater than 0 for a "
+                    r"body on the free joint 'spin' \(every rotation is free\), got \[0\.   0\.02 0\.02\]", msg), msg
+
+
+# --------------------------------------------------------------------------- 9: force tables' 'times'
+
+FORCE_TABLE = "forces:\n  push: {{type: force, body: rotor, force: {{table: {{{keys}, values: [[0, 0, 0], [4 N, 0, 0]]}}}}}}\n"
+
+
+def test_force_tables_take_the_documented_times(tmp_path):
+    a = load_scenario(write(tmp_path, ROTOR + FORCE_TABLE.format(keys="times: [0, 1 s]"), "a.yaml"))
+    b = load_scenario(write(tmp_path, ROTOR + FORCE_TABLE.format(keys="time: [0, 1 s]"), "b.yaml"))
+    for sc in (a, b):
+        np.testing.assert_allclose(sc.forces["push"].params["force"](0.5), [2.0, 0.0, 0.0])
+    both = one(write(tmp_path, ROTOR + FORCE_TABLE.format(keys="times: [0, 1 s], time: [0, 1 s]")))
+    assert "forces.push.force.table: expected 'times' (the sample times; 'time' is an alias), got both" in both
+    bad = one(write(tmp_path, ROTOR + FORCE_TABLE.format(keys="times: [1 s, 0]")))
+    assert "forces.push.force.table.times: expected strictly increasing times" in bad

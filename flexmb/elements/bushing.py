@@ -50,7 +50,26 @@ class Bushing(ForceElement):
     def check(cls, values):
         if values.get("stiffness") is None and values.get("table") is None:
             return [("", "expected stiffness (3 values or a 3 x 3 matrix) or a speed table, got neither")]
-        return []
+        table = values.get("table")
+        if table is None or values.get("allow_negative"):
+            return []
+        # the coefficients at each tabulated speed (entries not in the table: stiffness/damping's); between
+        # two speeds they are convex combinations of these, so PSD here is PSD at every speed
+        out = []
+        for letter, key, base in (("k", "stiffness", values.get("stiffness")), ("c", "damping", values.get("damping"))):
+            mask = np.array([[f"{letter}{a}{b}" in table["given"] for b in "xyz"] for a in "xyz"])
+            if not mask.any():
+                continue
+            B = np.zeros((3, 3)) if base is None else np.asarray(base, float)
+            for i, w in enumerate(table["speeds"]):
+                ev = S.indefinite(np.where(mask, table["K" if letter == "k" else "C"][i], B))
+                if ev is not None:
+                    out.append(("table", f"expected {key} coefficients whose symmetric part is positive "
+                                         f"semidefinite at every speed, got eigenvalues {np.array2string(ev, precision=4)} "
+                                         f"at {w:.6g} rad/s (allow_negative: true for a deliberately destabilising "
+                                         f"element)"))
+                    break
+        return out
 
     def __init__(self, name, params, source=""):
         super().__init__(name, params, source)

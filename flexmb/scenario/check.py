@@ -65,6 +65,10 @@ class Checker:
     def err(self, path, msg, *, key=False):
         self.ctx.report(path, msg, key=key)
 
+    def warn(self, path, msg):
+        """Record a warning (the scenario loads; ``Scenario.warnings`` carries it to the run)."""
+        self.ctx.warn(path, msg)
+
     def mapping(self, path, value, allowed, required=(), *, none_ok=False, unknown=None):
         """Check a mapping's keys; returns the dict (or None if not a mapping)."""
         if value is None and none_ok:

@@ -10,8 +10,9 @@ import numpy as np
 from .. import signals
 from ..constraints import CONSTRAINTS
 from ..elements import FORCES
+from .. import schema as S
 from ..schema import Field, FieldKind
-from ..units import Kind, show_value
+from ..units import Kind, expected, label, show_value
 from .check import ABSENT, Checker, unknown_message
 from .spec import BodyKind, BodyPoint, ConstraintSpec, ForceSpec, JointType
 
@@ -93,11 +94,14 @@ class ElementChecks(Checker):
         return None
 
     # ------------------------------------------------------------------ generic fields
-    def fields(self, p, raw, fields: dict[str, Field], *, fixed_keys=(), units=None, joint_key=None):
+    def fields(self, p, raw, fields: dict[str, Field], *, fixed_keys=(), units=None, joint_key=None,
+               allow_negative=False):
         """Validate mapping ``raw`` at path p against ``fields`` (plus ``fixed_keys`` checked by the
         caller); returns the dict of SI values, or None if any key failed (always with a problem reported,
         here or at the joint ``joint_key`` names). ``units``: what the joint-relative units mean (the
-        joint's); without them a key in such a unit takes its ``body_unit`` when no joint is named."""
+        joint's); without them a key in such a unit takes its ``body_unit`` when no joint is named.
+        Stiffness and damping keys (``schema.SIGNED_KINDS``) must be nonnegative (matrices: their symmetric
+        part positive semidefinite) unless ``allow_negative`` (then a warning is recorded)."""
         m = self.mapping(p, raw, (*fixed_keys, *fields))
         if m is None:
             return None
@@ -125,21 +129,41 @@ class ElementChecks(Checker):
                     self.err(q, f"in the units of a joint's coordinate; expected '{joint_key or 'joint'}' "
                                 f"(the joint it acts on), got none", key=True)
                 continue
-            v = self.field(q, m[key], f, out, units, m)
+            v = self.field(q, m[key], f, out, units, m, allow_negative=allow_negative)
             if v is None:
                 ok = False
             out[key] = v
         return out if ok else None
 
-    def field(self, q, value, f: Field, sofar: dict, units: dict, given: dict):
+    def definite(self, q, x, raw, unit, allow: bool) -> bool:
+        """Whether the stiffness or damping ``x`` (a number or 3 x 3) at q stores or dissipates energy
+        (nonnegative; symmetric part positive semidefinite); else reported, or only warned if ``allow``."""
+        ev = S.indefinite(x)
+        if ev is None:
+            return True
+        what = expected(unit, "nonnegative") if np.ndim(x) == 0 else (
+            f"a {label(unit)} matrix whose symmetric part is positive semidefinite")
+        got = (f"{show_value(raw)}" + ("" if np.ndim(x) == 0 else
+                                       f" (eigenvalues of its symmetric part {np.array2string(ev, precision=4)})"))
+        if allow:
+            self.warn(q, f"{got}: not positive semidefinite, accepted by allow_negative: true (it feeds energy in)")
+            return True
+        self.err(q, f"expected {what}, got {got}; give the element allow_negative: true for a deliberately "
+                    f"destabilising one")
+        return False
+
+    def field(self, q, value, f: Field, sofar: dict, units: dict, given: dict, *, allow_negative=False):
         unit = units.get(f.unit, f.unit) if _joint_relative(f.unit) else f.unit
         k = f.kind
+        signed = unit in S.SIGNED_KINDS
         if k is FieldKind.QUANTITY:
-            return self.qty(q, value, unit, check=f.check)
+            x = self.qty(q, value, unit, check=None if signed else f.check)
+            return x if x is None or not signed or self.definite(q, x, value, unit, allow_negative) else None
         if k is FieldKind.VECTOR:
             return self.vector(q, value, unit)
         if k is FieldKind.MATRIX:
-            return self.matrix3(q, value, unit)
+            x = self.matrix3(q, value, unit)
+            return x if x is None or not signed or self.definite(q, x, value, unit, allow_negative) else None
         if k is FieldKind.DIRECTION:
             return self.direction(q, value)
         if k is FieldKind.CHOICE:
@@ -199,7 +223,7 @@ class ElementChecks(Checker):
 
     def signal(self, p, value, kind, size):
         """A constant (quantity, or list of 3 with size 3), {harmonic: {amplitude, frequency, phase,
-        offset}} or {table: {time: [...], values: [...]}}; size 0: scalar or 3-vector (the caller's
+        offset}} or {table: {times: [...], values: [...]}} ('time' an alias of 'times'); size 0: scalar or 3-vector (the caller's
         check decides which is right)."""
         def const(q, v):
             if isinstance(v, list):
@@ -234,21 +258,27 @@ class ElementChecks(Checker):
                 return None
             return signals.Harmonic(amp, freq, phase, off, 3 if np.ndim(amp) else 1)
         q = p + ("table",)
-        tb = self.mapping(q, m["table"], ("time", "values"), ("time", "values"))
-        if tb is None or "time" not in tb or "values" not in tb:
+        tb = self.mapping(q, m["table"], ("times", "time", "values"), ("values",))
+        if tb is None or "values" not in tb:
             return None
-        ts, vs = tb["time"], tb["values"]
+        tkeys = [k for k in ("times", "time") if k in tb]     # 'times' as documented; 'time' kept as an alias
+        if len(tkeys) != 1:
+            self.err(q, "expected 'times' (the sample times; 'time' is an alias), got "
+                        + ("both 'times' and 'time'" if tkeys else "neither"))
+            return None
+        tk = tkeys[0]
+        ts, vs = tb[tk], tb["values"]
         if not isinstance(ts, list) or len(ts) < 2 or not isinstance(vs, list) or len(vs) != len(ts):
-            self.err(q, f"expected 'time' (at least 2 times) and 'values' of the same length, got "
+            self.err(q, f"expected '{tk}' (at least 2 times) and 'values' of the same length, got "
                         f"{show_value(ts)} and {show_value(vs)}")
             return None
-        times = [self.qty(q + ("time", i), t, Kind.TIME) for i, t in enumerate(ts)]
+        times = [self.qty(q + (tk, i), t, Kind.TIME) for i, t in enumerate(ts)]
         vals = [const(q + ("values", i), v) for i, v in enumerate(vs)]
         if any(t is None for t in times) or any(v is None for v in vals):
             return None
         times = np.array(times)
         if np.any(np.diff(times) <= 0):
-            self.err(q + ("time",), f"expected strictly increasing times, got {show_value(ts)}")
+            self.err(q + (tk,), f"expected strictly increasing times, got {show_value(ts)}")
             return None
         sizes = {np.ndim(v) for v in vals}
         if len(sizes) != 1:
@@ -335,13 +365,23 @@ class ElementChecks(Checker):
                 js = self.joint_specs[item[jkey]]
                 if js is not None and js.type.scalar:
                     units = joint_units(js.type)
-            values = self.fields(p, item, cls.FIELDS, fixed_keys=("type",), units=units, joint_key=jkey)
-            if values is None:
+            signed = any(f.unit in S.SIGNED_KINDS or f.kind is FieldKind.SPEED_TABLE for f in cls.FIELDS.values())
+            fixed = ("type", "allow_negative") if signed else ("type",)
+            allow = self.boolean(p + ("allow_negative",), item.get("allow_negative", ABSENT), default=False) \
+                if signed else False
+            values = self.fields(p, item, cls.FIELDS, fixed_keys=fixed, units=units, joint_key=jkey,
+                                 allow_negative=bool(allow))
+            if values is None or allow is None:
                 continue
+            if signed:
+                values["allow_negative"] = allow
             bad = False
             for key, msg in cls.check(values):
                 self.err(p + ((key,) if key else ()), msg)
                 bad = True
+            if allow and not bad:
+                for key, msg in cls.check({**values, "allow_negative": False}):
+                    self.warn(p + ((key,) if key else ()), f"accepted by allow_negative: true: {msg}")
             if jkey and values.get(jkey) is not None:
                 bad |= not self.force_joint(p + (jkey,), values[jkey], ftype)
             for key, f in cls.FIELDS.items():

@@ -93,7 +93,8 @@ def load_scenario(path, overrides=None) -> Scenario:
     check_complete(tree, scenario, source)
     resolved = yaml.dump(tree, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False,
                          allow_unicode=True)
-    return _replace(scenario, source=source, resolved_yaml=resolved, inputs=ctx.input_files())
+    return _replace(scenario, source=source, resolved_yaml=resolved, inputs=ctx.input_files(),
+                    warnings=tuple(_one_line(w) for w in ctx.warnings))
 
 
 # --------------------------------------------------------------------------- nothing dropped
@@ -185,6 +186,7 @@ class _Context:
         self.problems: list[tuple[tuple, str]] = []
         self._files: dict[str, int] = {source: 0}
         self.inputs: dict[str, str] = {}
+        self.warnings: list[str] = []
 
     def read(self, path: str, content) -> None:
         """Record a file the scenario read (``content``: its text or bytes), by its SHA-256."""
@@ -226,6 +228,12 @@ class _Context:
         else:
             rank = self._rank(mark.file, mark.line, mark.col)
         self.problems.append((rank, text))
+
+    def warn(self, path: Path, msg: str) -> None:
+        """Record a warning about the value at ``path`` (``file:line:col: key.path: msg``)."""
+        n = len(self.problems)
+        self.report(path, msg)
+        self.warnings.append(self.problems.pop(n)[1])
 
     def raw(self, text: str, file: str | None = None, line: int = 0, col: int = 0) -> None:
         """Record an already formatted problem line."""

@@ -530,6 +530,7 @@ class Scenario:
     forces: dict[str, ForceSpec] = field(default_factory=dict)
     dask_scheduler: str | None = None   # ``dask: {scheduler: ...}``: where ``flexmb sweep`` runs its cases
     inputs: tuple = ()                  # ((path, sha256 of its bytes), ...): every file the scenario read
+    warnings: tuple = ()                # one line each: what the loader accepted but the user should know
 
 
 def coordinate_names(modes: BeamModes) -> tuple[str, ...]:

@@ -61,6 +61,7 @@ class Validator(BodyChecks, ElementChecks):
         forces_raw = self.names_mapping(("forces",), get("forces", None), "force element",
                                         none_ok=True) or {}
         forces = self.forces(forces_raw)
+        self.free_inertia(bodies, joints, constraints_raw)
         initial_raw = self.names_mapping(("initial",), get("initial", None), "body or joint",
                                          none_ok=True) or {}
         initial_bodies, initial_joints = self.initial(initial_raw, bodies_raw, bodies,
@@ -250,6 +251,45 @@ class Validator(BodyChecks, ElementChecks):
         if axis is None or angle is None:
             return None
         return exp3(np.asarray(axis, float) * angle)
+
+    def free_inertia(self, bodies, joints, constraints_raw):
+        """Refuse a rigid body (given by mass, com, inertia) without inertia about a rotation its undriven
+        joint leaves free: about a revolute joint's axis (through the joint, com offset included) or, on a
+        free joint, about any axis through its centre of mass. Its mass matrix would be singular (a
+        LinAlgError with no place named). Checked where the body carries nothing else (no joint hangs on it,
+        no constraint holds it), where the body alone decides; the build's mass-matrix check covers the rest."""
+        hung = {j.parent for j in joints.values() if j is not None}
+        held = set()
+        for c in constraints_raw.values():
+            if isinstance(c, dict):
+                held.update(str(c.get(k)) for k in ("body1", "body2"))
+        for jname, j in joints.items():
+            if j is None or j.child is None or jname in self.driven or j.type not in (JointType.REVOLUTE,
+                                                                                       JointType.FREE):
+                continue
+            b = bodies.get(j.child)
+            if b is None or b.inertia is None or {jname, j.child} & hung or j.child in held:
+                continue
+            ri = b.inertia
+            c = np.asarray(ri.com, float)
+            Ic = np.asarray(ri.inertia, float)
+            scale = max(float(np.trace(Ic)), ri.mass * float(c @ c), 0.0)
+            p = ("bodies", j.child, "inertia")
+            if j.type is JointType.REVOLUTE:
+                a = np.asarray(j.axis, float)
+                Io = Ic + ri.mass * (float(c @ c) * np.eye(3) - np.outer(c, c))
+                about = float(a @ Io @ a)
+                if about <= 1e-12 * scale or about <= 0.0:
+                    self.err(p, f"expected a moment of inertia about the axis [{', '.join(f'{x:g}' for x in a)}] "
+                                f"of joint '{jname}' (revolute, undriven: that rotation is free) greater than 0, got "
+                                f"{about:.3g} kg m^2 about it (inertia and com together); the mass matrix would be "
+                                f"singular: give that moment, or drive the joint")
+            else:
+                ev = np.linalg.eigvalsh(0.5 * (Ic + Ic.T))
+                if ev[0] <= 1e-12 * max(ev[-1], 0.0) or ev[-1] <= 0.0:
+                    self.err(p, f"expected principal moments all greater than 0 for a body on the free joint "
+                                f"'{jname}' (every rotation is free), got {np.array2string(ev, precision=4)} "
+                                f"kg m^2; the mass matrix would be singular")
 
     # ---- drivers
 
