@@ -502,3 +502,26 @@ def test_force_tables_take_the_documented_times(tmp_path):
     assert "forces.push.force.table: expected 'times' (the sample times; 'time' is an alias), got both" in both
     bad = one(write(tmp_path, ROTOR + FORCE_TABLE.format(keys="times: [1 s, 0]")))
     assert "forces.push.force.table.times: expected strictly increasing times" in bad
+
+
+def test_shear_coefficient_of_an_euler_bernoulli_beam_is_refused(tmp_path):
+    """A key the model would ignore is an error (found by tests/test_loader_properties.py)."""
+    path = write(tmp_path, """\
+        name: s
+        bodies:
+          shaft:
+            kind: flexible
+            material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}
+            shapes:
+              beam_fe:
+                theory: euler_bernoulli
+                shear_coefficient: 0.8
+                segments: [{length: 1 m, section: {circle: {diameter: 0.02 m}}, elements: 4}]
+                supports: [{at: 0 m}]
+                reduction: {method: modes, modes: 2}
+        joints:
+          root: {type: fixed, parent: world, child: shaft}
+        solver: {t_end: 0.1 s, output_step: 0.01 s}
+        """)
+    assert re.match(r".*s\.yaml:9:\d+: bodies\.shaft\.shapes\.beam_fe\.shear_coefficient: only for theory: "
+                    r"timoshenko", one(path))

@@ -261,6 +261,10 @@ class BodyChecks(Checker):
         segments = self.segments(q + ("segments",), b.get("segments", ABSENT))
         if segments is None or theory is None or kappa is None:
             return None
+        if theory == "euler_bernoulli" and "shear_coefficient" in b:
+            self.err(q + ("shear_coefficient",), "only for theory: timoshenko (an Euler-Bernoulli beam has no shear "
+                     "deformation)", key=True)
+            return None
         proto = BeamFE(BeamTheory(theory), segments)
         nodes, L = proto.nodes(), proto.length
         disks = self.disks(q + ("disks",), b.get("disks", ABSENT), L)
