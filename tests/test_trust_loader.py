@@ -525,3 +525,35 @@ def test_shear_coefficient_of_an_euler_bernoulli_beam_is_refused(tmp_path):
         """)
     assert re.match(r".*s\.yaml:9:\d+: bodies\.shaft\.shapes\.beam_fe\.shear_coefficient: only for theory: "
                     r"timoshenko", one(path))
+
+
+# --------------------------------------------------------------------------- found by the fuzz test
+
+def test_a_nul_character_is_one_line_with_its_place(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(ROTOR.replace("name: t", "name: t\x00x"))
+    assert one(str(path)) == (f"{path}:1:8: invalid YAML: the character #x0000 is not allowed in YAML text")
+
+
+@pytest.mark.parametrize("where, text", [
+    ("mesh", "mesh: {cube: {size: [1, 1, 1]}}"),
+])
+def test_an_unknown_alternative_is_reported_not_a_key_error(tmp_path, where, text):
+    """``exactly_one`` counts only the alternatives (an unknown key beside none of them was counted as the
+    one given, and the code then looked up an alternative that was not there: KeyError)."""
+    path = write(tmp_path, solid("x.msh").replace("mesh: {file: x.msh}", text))
+    lines = problems(path)
+    assert any("unknown key 'cube'" in x for x in lines) and any("expected exactly one of box, cylinder, file, "
+                                                                 "got none" in x for x in lines), lines
+
+
+@pytest.mark.parametrize("keys", ["{speeds: [0, 1]}", "{tabel: {times: [0, 1], values: [1, 2]}}"])
+def test_an_unknown_signal_or_shape_alternative(tmp_path, keys):
+    src = ROTOR + f"forces:\n  push: {{type: torque, joint: spin, torque: {keys}}}\n"
+    lines = problems(write(tmp_path, src))
+    assert any("expected exactly one of harmonic, table, got none" in x for x in lines), lines
+    body = ROTOR.replace("rotor: {kind: rigid, mass: 1 kg, inertia: [0.01, 0.02, 0.02]}",
+                         "rotor: {kind: flexible, geometry: {length: 1 m, section: {circle: {diameter: 2 cm}}}, "
+                         "material: {youngs_modulus: 2e11 Pa, density: 7800 kg/m^3}, shapes: {beam_mode: {}}}")
+    lines = problems(write(tmp_path, body, "b.yaml"))
+    assert any("expected exactly one of beam_modes, beam_fe, fe_solid, got none" in x for x in lines), lines

@@ -99,7 +99,7 @@ class Checker:
 
     def exactly_one(self, path, given, options) -> bool:
         """Whether exactly one of ``options`` was given (``given``: the keys present among them); else reported."""
-        given = list(given)
+        given = [k for k in given if k in options]       # an unknown key is reported by ``mapping``
         if len(given) == 1:
             return True
         self.err(path, f"expected exactly one of {', '.join(options)}, got {' and '.join(given) if given else 'none'}")

@@ -71,7 +71,7 @@ def load_scenario(path, overrides=None) -> Scenario:
     try:
         tree, marks = parse_text(text, file=source)
     except YamlSourceError as e:
-        raise ScenarioError(e.problems + ctx.lines()) from None
+        raise ScenarioError([_one_line(x) for x in e.problems] + ctx.lines()) from None
     if not isinstance(tree, dict):
         got = "an empty file" if tree is None else show_value(tree)
         raise ScenarioError([f"{source}:1:1: expected a mapping of scenario keys "

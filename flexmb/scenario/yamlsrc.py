@@ -57,7 +57,14 @@ class YamlSourceError(Exception):
         super().__init__("\n".join(problems))
 
 
-def _yaml_error_line(file: str, err: yaml.YAMLError) -> str:
+def _yaml_error_line(file: str, err: yaml.YAMLError, text: str = "") -> str:
+    if isinstance(err, yaml.reader.ReaderError):        # a character YAML does not allow (NUL, other controls)
+        pos = int(err.position)
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        ch = err.character
+        shown = f"#x{ch:04x}" if isinstance(ch, int) else repr(ch)
+        return f"{file}:{line}:{col}: invalid YAML: the character {shown} is not allowed in YAML text"
     mark = getattr(err, "problem_mark", None) or getattr(err, "context_mark", None)
     problem = getattr(err, "problem", None) or str(err)
     context = getattr(err, "context", None)
@@ -227,10 +234,11 @@ def parse_text(text: str, *, file: str, override: str | None = None):
         except yaml.YAMLError:                  # an error is re-read by the Python parser for its message
             node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as e:
+        from ..units import show_value
         if override is not None:
             raise YamlSourceError([f"--set {override}: invalid YAML value "
-                                   f"'{text}': {getattr(e, 'problem', None) or e}"]) from None
-        raise YamlSourceError([_yaml_error_line(file, e)]) from None
+                                   f"{show_value(text)}: {getattr(e, 'problem', None) or e}"]) from None
+        raise YamlSourceError([_yaml_error_line(file, e, text)]) from None
     if node is None:
         return None, {(): Mark(file, 1, 1, override=override)}
     b = _Builder(file, override)
