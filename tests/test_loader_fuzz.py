@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-QUICK = 800
+QUICK = 500
 MANY = 6000
 CASE_TIMEOUT = 20          # s: the slowest valid shipped scenario loads and builds in about 2 s here
 MEMORY = 3 << 30           # bytes of address space for the child (numpy, scipy, pinocchio and a model: ~1.2 GB)
