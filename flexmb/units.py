@@ -120,19 +120,20 @@ _KINDS: dict[Kind, _KindInfo] = {
 PLAUSIBLE: dict[Kind, tuple[float, float]] = {
     Kind.LENGTH: (1e-30, 1e6), Kind.TIME: (1e-30, 1e7), Kind.ANGLE: (0.0, 1e6),
     Kind.ANGULAR_SPEED: (1e-30, 1e7), Kind.FREQUENCY: (1e-30, 1e9), Kind.RATE: (1e-30, 1e9),
-    Kind.VELOCITY: (1e-30, 1e6), Kind.ACCELERATION: (1e-30, 1e9), Kind.PRESSURE: (1e-30, 1e13),
-    Kind.DENSITY: (1e-30, 1e6), Kind.MASS: (1e-30, 1e9), Kind.INERTIA: (1e-60, 1e21), Kind.FORCE: (1e-30, 1e12),
-    Kind.TORQUE: (1e-30, 1e12), Kind.STIFFNESS: (1e-30, 1e15), Kind.DAMPING: (1e-30, 1e12),
-    Kind.ROTATIONAL_STIFFNESS: (1e-30, 1e15), Kind.ROTATIONAL_DAMPING: (1e-30, 1e12),
+    Kind.VELOCITY: (1e-30, 1e6), Kind.ACCELERATION: (1e-30, 1e9), Kind.PRESSURE: (1e-30, 1e20),
+    Kind.DENSITY: (1e-30, 1e9), Kind.MASS: (1e-30, 1e12), Kind.INERTIA: (1e-60, 1e24), Kind.FORCE: (1e-30, 1e15),
+    Kind.TORQUE: (1e-30, 1e15), Kind.STIFFNESS: (1e-30, 1e18), Kind.DAMPING: (1e-30, 1e15),
+    Kind.ROTATIONAL_STIFFNESS: (1e-30, 1e18), Kind.ROTATIONAL_DAMPING: (1e-30, 1e15),
     Kind.AREA: (1e-60, 1e12), Kind.SECOND_MOMENT: (1e-120, 1e24), Kind.DIMENSIONLESS: (0.0, 1e12),
 }
-"""The range of |value| (SI) accepted for each kind (0 always is). The upper ends are far beyond any machine
-(1000 km, 116 days, 1e7 rad/s = 1e8 rpm, 1e9 kg, 1e13 Pa: ten times diamond's modulus): past them the
-model's float64 algebra (lengths to the 4th and 5th power in the beam integrals, mass matrices mixing
-m L^2 with m, the integrator's step against t_end) overflows or loses every digit — a length of 1e300 m or
-1 parsec made a singular system instead of a message. The lower ends only keep powers of a value away from
-underflow; a tiny value that is representable but cannot be resolved (a length of 1e-30 m) is refused by the
-work estimate with its reason."""
+"""The range of |value| (SI) accepted for each kind (0 always is). The upper ends are far beyond any machine,
+with room for the rigid limits tests and users take (a modulus of 1e5 times steel's, 2e16 Pa, for a shaft that
+must not bend): 1000 km, 116 days, 1e7 rad/s (1e8 rpm), 1e12 kg, 1e20 Pa, 1e18 N/m. Past them the model's
+float64 algebra (lengths to the 4th and 5th power in the beam integrals, mass matrices mixing m L^2 with m,
+the integrator's step against t_end) overflows or loses every digit: a length of 1e300 m or 1 parsec made a
+singular system instead of a message, and t_end 1e9 s a memory estimate without its place. The lower ends only
+keep powers of a value away from underflow; a tiny value that is representable but cannot be resolved (a
+length of 1e-30 m) is refused by the work estimate with its reason."""
 
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*\Z", re.S)
 

@@ -77,6 +77,8 @@ def put(tree, path, value):
 def scale(v, f):
     if isinstance(v, bool):
         return v
+    if isinstance(v, int) and abs(f) >= 1:
+        return v * int(f) if abs(f) < 1e18 else v * 10 ** 9
     if isinstance(v, (int, float)):
         return v * f
     if isinstance(v, str):

@@ -557,3 +557,25 @@ def test_an_unknown_signal_or_shape_alternative(tmp_path, keys):
                          "material: {youngs_modulus: 2e11 Pa, density: 7800 kg/m^3}, shapes: {beam_mode: {}}}")
     lines = problems(write(tmp_path, body, "b.yaml"))
     assert any("expected exactly one of beam_modes, beam_fe, fe_solid, got none" in x for x in lines), lines
+
+
+def test_counts_are_bounded_before_anything_is_allocated(tmp_path):
+    """A beam of a billion elements would allocate its nodes while it is validated."""
+    path = write(tmp_path, """\
+        name: s
+        bodies:
+          shaft:
+            kind: flexible
+            material: {youngs_modulus: 2.07e11 Pa, density: 7700 kg/m^3, poisson_ratio: 0.3}
+            shapes:
+              beam_fe:
+                segments: [{length: 1 m, section: {circle: {diameter: 0.02 m}}, elements: 1000000000}]
+                supports: [{at: 0 m}]
+                reduction: {method: modes, modes: 2}
+        joints:
+          root: {type: fixed, parent: world, child: shaft}
+        solver: {t_end: 0.1 s, output_step: 0.01 s}
+        """)
+    code, err = child_load(path, timeout=30, memory=2 << 30)
+    assert code == 2 and "segments.0.elements: expected an integer >= 1 and at most 100000, got '1000000000'" \
+        in err, err

@@ -28,6 +28,10 @@ def valid_name(name) -> bool:
     return isinstance(name, str) and NAME.match(name) is not None
 
 
+MAX_COUNT = 100_000
+"""Largest count a scenario may give (modes, elements, cells along one direction): a billion elements
+would be allocated at load time (the nodes of a beam's elements) before any memory estimate could refuse it."""
+
 ABSENT = object()
 """Marks a key that is not in its mapping (distinct from an explicit ``null``)."""
 
@@ -176,10 +180,14 @@ class Checker:
         return None
 
     def integer(self, path, value, *, minimum=0, default=ABSENT):
+        """A count (modes, elements, cells): an integer from ``minimum`` to ``MAX_COUNT``."""
         if value is ABSENT:
             return default
         if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
             self.err(path, f"expected an integer >= {minimum}, got {show_value(value)}")
+            return None
+        if value > MAX_COUNT:
+            self.err(path, f"expected an integer >= {minimum} and at most {MAX_COUNT}, got {show_value(value)}")
             return None
         return value
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..units import Kind, show_text, show_value
-from .check import ABSENT, Checker
+from .check import ABSENT, MAX_COUNT, Checker
 from .spec import (FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary,
                    Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk,
                    RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh,
@@ -381,8 +381,8 @@ class BodyChecks(Checker):
 
     def counts(self, p, value, n):
         if not (isinstance(value, list) and len(value) == n and all(isinstance(v, int) and not isinstance(v, bool)
-                                                                   and v >= 1 for v in value)):
-            self.err(p, f"expected a list of {n} positive integers, got {show_value(value)}")
+                                                                   and 1 <= v <= MAX_COUNT for v in value)):
+            self.err(p, f"expected a list of {n} positive integers (at most {MAX_COUNT}), got {show_value(value)}")
             return None
         return tuple(int(v) for v in value)
 
