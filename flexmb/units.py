@@ -35,7 +35,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["Kind", "ureg", "to_si", "vector_to_si", "expected", "show_value"]
+__all__ = ["Kind", "ureg", "to_si", "vector_to_si", "expected", "show_value", "show_text", "PLAUSIBLE"]
 
 
 @lru_cache(maxsize=1)
@@ -116,6 +116,24 @@ _KINDS: dict[Kind, _KindInfo] = {
     Kind.SECOND_MOMENT: _KindInfo("second moment of area", "2e-7 m^4", "[length]**4", "m^4"),
     Kind.DIMENSIONLESS: _KindInfo("dimensionless number", "1e-9", "", ""),
 }
+
+PLAUSIBLE: dict[Kind, tuple[float, float]] = {
+    Kind.LENGTH: (1e-30, 1e6), Kind.TIME: (1e-30, 1e7), Kind.ANGLE: (0.0, 1e6),
+    Kind.ANGULAR_SPEED: (1e-30, 1e7), Kind.FREQUENCY: (1e-30, 1e9), Kind.RATE: (1e-30, 1e9),
+    Kind.VELOCITY: (1e-30, 1e6), Kind.ACCELERATION: (1e-30, 1e9), Kind.PRESSURE: (1e-30, 1e20),
+    Kind.DENSITY: (1e-30, 1e9), Kind.MASS: (1e-30, 1e12), Kind.INERTIA: (1e-60, 1e24), Kind.FORCE: (1e-30, 1e15),
+    Kind.TORQUE: (1e-30, 1e15), Kind.STIFFNESS: (1e-30, 1e18), Kind.DAMPING: (1e-30, 1e15),
+    Kind.ROTATIONAL_STIFFNESS: (1e-30, 1e18), Kind.ROTATIONAL_DAMPING: (1e-30, 1e15),
+    Kind.AREA: (1e-60, 1e12), Kind.SECOND_MOMENT: (1e-120, 1e24), Kind.DIMENSIONLESS: (0.0, 1e12),
+}
+"""The range of |value| (SI) accepted for each kind (0 always is). The upper ends are far beyond any machine,
+with room for the rigid limits tests and users take (a modulus of 1e5 times steel's, 2e16 Pa, for a shaft that
+must not bend): 1000 km, 116 days, 1e7 rad/s (1e8 rpm), 1e12 kg, 1e20 Pa, 1e18 N/m. Past them the model's
+float64 algebra (lengths to the 4th and 5th power in the beam integrals, mass matrices mixing m L^2 with m,
+the integrator's step against t_end) overflows or loses every digit: a length of 1e300 m or 1 parsec made a
+singular system instead of a message, and t_end 1e9 s a memory estimate without its place. The lower ends only
+keep powers of a value away from underflow; a tiny value that is representable but cannot be resolved (a
+length of 1e-30 m) is refused by the work estimate with its reason."""
 
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*\Z", re.S)
 
@@ -224,23 +242,99 @@ def expected(kind: Kind | str, qualifier: str = "") -> str:
     return f"{_article(words)} (e.g. '{info.example}')"
 
 
-def show_value(value) -> str:
-    """The value as the user wrote it, quoted, for messages: ``'2250 kg'``, ``'-0.02'``,
-    ``'true'``, ``'null'``, ``'[1, 2]'``."""
+SHOW_LIMIT = 80
+"""Most characters of a value that a message quotes (``show_value``, ``show_text``); longer text is cut
+with its length said, so that a file that is not what it should be is never echoed whole."""
+
+
+def _escape(text: str) -> str:
+    """Non-printable characters (newlines, tabs, NUL, other control and format characters) as Python
+    escapes, so that a quoted value stays one printable line."""
+    if text.isprintable():
+        return text
+    out = []
+    for ch in text:
+        if ch.isprintable():
+            out.append(ch)
+        else:
+            r = repr(ch)[1:-1]
+            out.append(r if r.startswith("\\") else f"\\u{ord(ch):04x}")
+    return "".join(out)
+
+
+def label(kind: Kind | str) -> str:
+    """The words for a kind in messages: ``'stiffness'``, ``'rotational damping coefficient'``."""
+    return _KINDS[Kind(kind)].label
+
+
+def show_text(text, limit: int = SHOW_LIMIT) -> str:
+    """``text`` (any value, as ``str``) printable and at most ``limit`` characters (then
+    ``'...' (N characters)``), unquoted: for names and paths inside messages."""
+    text = str(text)
+    n = len(text)
+    short = _escape(text[:limit + 1])
+    if n > limit or len(short) > limit:
+        return short[:limit] + f"... ({n} characters)"
+    return short
+
+
+def _render(value, out: list, budget: list) -> None:
+    """Append the text of ``value`` to ``out``, stopping once ``budget[0]`` characters are spent."""
+    if budget[0] <= 0:
+        return
     if isinstance(value, bool):
         text = "true" if value else "false"
     elif value is None:
         text = "null"
     elif isinstance(value, str):
-        text = value
+        text = value[:budget[0] + 1]
     elif isinstance(value, float):
         text = repr(value)
     elif isinstance(value, dict):
-        text = "{" + ", ".join(f"{k}: {show_value(v)[1:-1]}" for k, v in value.items()) + "}"
+        out.append("{")
+        budget[0] -= 1
+        for i, (k, v) in enumerate(value.items()):
+            if budget[0] <= 0:
+                return
+            if i:
+                out.append(", ")
+                budget[0] -= 2
+            _render(k, out, budget)
+            out.append(": ")
+            budget[0] -= 2
+            _render(v, out, budget)
+        out.append("}")
+        budget[0] -= 1
+        return
     elif isinstance(value, (list, tuple)):
-        text = "[" + ", ".join(show_value(v)[1:-1] for v in value) + "]"
+        out.append("[")
+        budget[0] -= 1
+        for i, v in enumerate(value):
+            if budget[0] <= 0:
+                return
+            if i:
+                out.append(", ")
+                budget[0] -= 2
+            _render(v, out, budget)
+        out.append("]")
+        budget[0] -= 1
+        return
     else:
-        text = str(value)
+        text = str(value)[:budget[0] + 1]
+    out.append(text)
+    budget[0] -= len(text)
+
+
+def show_value(value, limit: int = SHOW_LIMIT) -> str:
+    """The value as the user wrote it, quoted, for messages: ``'2250 kg'``, ``'-0.02'``,
+    ``'true'``, ``'null'``, ``'[1, 2]'``; non-printable characters escaped and at most ``limit``
+    characters of it (``'root:x:0:0:...' (1432 characters)`` for a longer string)."""
+    out: list = []
+    _render(value, out, [limit + 1])
+    text = _escape("".join(out))
+    if len(text) > limit:
+        full = f" ({len(value)} characters)" if isinstance(value, str) else ""
+        return f"'{text[:limit]}...'{full}"
     return f"'{text}'"
 
 
@@ -297,7 +391,7 @@ def to_si(value, kind: Kind | str) -> float:
     if isinstance(value, (int, float)):
         if not math.isfinite(value):
             raise fail()
-        return float(value)
+        return _in_range(float(value), kind, value)
     if not isinstance(value, str):
         raise fail()
     m = _NUMBER.match(value)
@@ -308,7 +402,7 @@ def to_si(value, kind: Kind | str) -> float:
     if not unit_text:
         if not math.isfinite(magnitude):
             raise fail()
-        return magnitude
+        return _in_range(magnitude, kind, value)
     try:
         si = _fast_si(magnitude, unit_text, kind)
     except _Refused:
@@ -317,7 +411,20 @@ def to_si(value, kind: Kind | str) -> float:
         si = _pint_si(magnitude, unit_text, kind, fail)
     if not math.isfinite(si):
         raise fail()
-    return si
+    return _in_range(si, kind, value)
+
+
+def _in_range(si: float, kind: Kind, value) -> float:
+    lo, hi = PLAUSIBLE[kind]
+    a = abs(si)
+    if a == 0.0 or lo <= a <= hi:
+        return si
+    unit = _KINDS[kind].si_unit
+    u = f" {unit}" if unit else ""
+    span = f"{lo:.0e}{u} to {hi:.0e}{u}" if lo else f"at most {hi:.0e}{u}"
+    shown = show_value(value) + ("" if isinstance(value, (int, float)) else f" (= {si:.4g}{u})")
+    raise ValueError(f"expected {expected(kind)} of magnitude {span} (or 0; outside it the model's float64 "
+                     f"algebra overflows or loses its digits), got {shown}")
 
 
 def _pint_si(magnitude: float, unit_text: str, kind: Kind, fail) -> float:

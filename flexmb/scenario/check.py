@@ -6,10 +6,31 @@ returns None on failure, so that validation goes on and collects every problem.
 from __future__ import annotations
 
 import difflib
+import re
 
 import numpy as np
 
-from ..units import Kind, expected, show_value, to_si
+from ..units import Kind, expected, show_text, show_value, to_si
+
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
+"""The one pattern of every name a scenario gives (bodies, joints, force elements, constraints, recorded
+points): it becomes an HDF5 group (``/forces/<name>``), a file name (``plots/<name>_...png``) and a
+``--set`` key segment, so no '/', '.', '..', space or control character, and not empty."""
+
+NAME_RULE = "letters, digits, '_' or '-', starting with a letter or '_'"
+
+SCENARIO_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")
+"""A scenario's ``name``: the output folder's name (a '.' allowed inside, never first: no '..')."""
+
+
+def valid_name(name) -> bool:
+    """Whether ``name`` is a valid name of a body, joint, force element, constraint or point (``NAME``)."""
+    return isinstance(name, str) and NAME.match(name) is not None
+
+
+MAX_COUNT = 100_000
+"""Largest count a scenario may give (modes, elements, cells along one direction): a billion elements
+would be allocated at load time (the nodes of a beam's elements) before any memory estimate could refuse it."""
 
 ABSENT = object()
 """Marks a key that is not in its mapping (distinct from an explicit ``null``)."""
@@ -32,8 +53,8 @@ def unknown_message(what: str, word, valid, label: str = "valid") -> str:
     valid = [str(v) for v in valid]
     close = suggest(word, valid)
     hint = f"; did you mean '{close}'? " if close else "; "
-    shown = word if isinstance(word, str) else show_value(word)[1:-1]
-    return f"unknown {what} '{shown}'{hint}{label}: {', '.join(valid) or '(none)'}"
+    shown = f"'{show_text(word)}'" if isinstance(word, str) else show_value(word)
+    return f"unknown {what} {shown}{hint}{label}: {', '.join(valid) or '(none)'}"
 
 
 class Checker:
@@ -47,6 +68,10 @@ class Checker:
 
     def err(self, path, msg, *, key=False):
         self.ctx.report(path, msg, key=key)
+
+    def warn(self, path, msg):
+        """Record a warning (the scenario loads; ``Scenario.warnings`` carries it to the run)."""
+        self.ctx.warn(path, msg)
 
     def mapping(self, path, value, allowed, required=(), *, none_ok=False, unknown=None):
         """Check a mapping's keys; returns the dict (or None if not a mapping)."""
@@ -78,7 +103,7 @@ class Checker:
 
     def exactly_one(self, path, given, options) -> bool:
         """Whether exactly one of ``options`` was given (``given``: the keys present among them); else reported."""
-        given = list(given)
+        given = [k for k in given if k in options]       # an unknown key is reported by ``mapping``
         if len(given) == 1:
             return True
         self.err(path, f"expected exactly one of {', '.join(options)}, got {' and '.join(given) if given else 'none'}")
@@ -94,6 +119,13 @@ class Checker:
             self.err(path, f"expected a mapping of {what} names, got {show_value(value)}")
             return None
         return value
+
+    def check_name(self, path, name, what: str) -> bool:
+        """Whether the name ``name`` (a key at ``path``) of a ``what`` follows ``NAME``; else reported."""
+        if valid_name(name):
+            return True
+        self.err(path, f"expected a {what} name of {NAME_RULE}, got {show_value(name)}", key=True)
+        return False
 
     def qty(self, path, value, kind, *, check=None, default=ABSENT):
         if value is ABSENT:
@@ -148,10 +180,14 @@ class Checker:
         return None
 
     def integer(self, path, value, *, minimum=0, default=ABSENT):
+        """A count (modes, elements, cells): an integer from ``minimum`` to ``MAX_COUNT``."""
         if value is ABSENT:
             return default
         if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
             self.err(path, f"expected an integer >= {minimum}, got {show_value(value)}")
+            return None
+        if value > MAX_COUNT:
+            self.err(path, f"expected an integer >= {minimum} and at most {MAX_COUNT}, got {show_value(value)}")
             return None
         return value
 

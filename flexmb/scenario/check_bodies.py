@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..units import Kind, show_value
-from .check import ABSENT, Checker
+from ..units import Kind, show_text, show_value
+from .check import ABSENT, MAX_COUNT, Checker
 from .spec import (FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary,
                    Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk,
                    RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh,
@@ -261,6 +261,10 @@ class BodyChecks(Checker):
         segments = self.segments(q + ("segments",), b.get("segments", ABSENT))
         if segments is None or theory is None or kappa is None:
             return None
+        if theory == "euler_bernoulli" and "shear_coefficient" in b:
+            self.err(q + ("shear_coefficient",), "only for theory: timoshenko (an Euler-Bernoulli beam has no shear "
+                     "deformation)", key=True)
+            return None
         proto = BeamFE(BeamTheory(theory), segments)
         nodes, L = proto.nodes(), proto.length
         disks = self.disks(q + ("disks",), b.get("disks", ABSENT), L)
@@ -377,8 +381,8 @@ class BodyChecks(Checker):
 
     def counts(self, p, value, n):
         if not (isinstance(value, list) and len(value) == n and all(isinstance(v, int) and not isinstance(v, bool)
-                                                                   and v >= 1 for v in value)):
-            self.err(p, f"expected a list of {n} positive integers, got {show_value(value)}")
+                                                                   and 1 <= v <= MAX_COUNT for v in value)):
+            self.err(p, f"expected a list of {n} positive integers (at most {MAX_COUNT}), got {show_value(value)}")
             return None
         return tuple(int(v) for v in value)
 
@@ -391,11 +395,11 @@ class BodyChecks(Checker):
         mark, _ = self.ctx.mark_of(tuple(p))
         base = os.path.dirname(os.path.abspath(mark.file)) if mark is not None and mark.override is None else os.getcwd()
         path = os.path.normpath(os.path.join(base, os.path.expanduser(value)))
+        from ..files import MESH_LIMIT, InputFileError, read_bytes
         try:
-            with open(path, "rb") as fh:
-                digest = hashlib.sha256(fh.read()).hexdigest()
-        except OSError as exc:
-            self.err(p, f"expected a readable mesh file, got {value!r} ({exc.strerror}: {path})")
+            digest = hashlib.sha256(read_bytes(path, "a mesh file", MESH_LIMIT)).hexdigest()
+        except InputFileError as exc:
+            self.err(p, f"expected a readable mesh file, got {show_value(value)} ({exc}: {show_text(path)})")
             return None
         self.ctx.inputs[path] = digest
         from ..errors import ModelError

@@ -2,7 +2,6 @@
 initial state, solver, outputs; bodies in ``check_bodies``)."""
 from __future__ import annotations
 
-import re
 
 import numpy as np
 
@@ -10,14 +9,12 @@ from ..drivers import DRIVERS
 from ..units import Kind, show_value, speeds_to_si
 from . import spec
 from ..rotations import exp3
-from .check import ABSENT, suggest, unknown_message
+from .check import ABSENT, SCENARIO_NAME, suggest, unknown_message
 from .check_bodies import BodyChecks
 from .check_elements import ElementChecks, joint_units
 from .spec import (FRAMES, SOLVER_METHODS, BodyInitial, BodyKind, BodySpec, DriverSpec, FreeJointInitial,
                    JointSpec, JointType, OutputsSpec, Scenario, ScalarJointInitial, SolverSpec)
 
-_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
-_SCENARIO_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")
 
 TOP_KEYS = ("name", "description", "bodies", "joints", "constraints", "forces", "drivers", "initial",
             "solver", "outputs", "gravity", "modes", "dask")
@@ -35,7 +32,7 @@ class Validator(BodyChecks, ElementChecks):
     def scenario(self, tree: dict) -> Scenario | None:
         top = self.mapping((), tree, TOP_KEYS, ("name", "bodies", "joints", "solver"))
         get = top.get
-        name = self.string(("name",), get("name", ABSENT), pattern=_SCENARIO_NAME,
+        name = self.string(("name",), get("name", ABSENT), pattern=SCENARIO_NAME,
                            what="a scenario name (letters, digits, '_', '-', '.'), "
                                 "used as the output folder name")
         desc = get("description", ABSENT)
@@ -64,6 +61,7 @@ class Validator(BodyChecks, ElementChecks):
         forces_raw = self.names_mapping(("forces",), get("forces", None), "force element",
                                         none_ok=True) or {}
         forces = self.forces(forces_raw)
+        self.free_inertia(bodies, joints, constraints_raw)
         initial_raw = self.names_mapping(("initial",), get("initial", None), "body or joint",
                                          none_ok=True) or {}
         initial_bodies, initial_joints = self.initial(initial_raw, bodies_raw, bodies,
@@ -101,14 +99,13 @@ class Validator(BodyChecks, ElementChecks):
         return mark.where(key=found == tuple(path))
 
     def check_names(self, bodies_raw, joints_raw):
-        rule = "letters, digits, '_' or '-', starting with a letter or '_'"
-        for group, names in (("bodies", bodies_raw), ("joints", joints_raw)):
+        for group, names, what in (("bodies", bodies_raw, "body"), ("joints", joints_raw, "joint")):
             for n in names:
                 if n == "world":
                     self.err((group, n), "'world' is reserved for the fixed world frame; "
                                          "expected another name", key=True)
-                elif not _NAME.match(n):
-                    self.err((group, n), f"expected a name of {rule}, got '{n}'", key=True)
+                else:
+                    self.check_name((group, n), n, what)
         for n in joints_raw:
             if n in bodies_raw:
                 self.err(("joints", n), f"joint name '{n}' is also a body name; bodies and "
@@ -254,6 +251,45 @@ class Validator(BodyChecks, ElementChecks):
         if axis is None or angle is None:
             return None
         return exp3(np.asarray(axis, float) * angle)
+
+    def free_inertia(self, bodies, joints, constraints_raw):
+        """Refuse a rigid body (given by mass, com, inertia) without inertia about a rotation its undriven
+        joint leaves free: about a revolute joint's axis (through the joint, com offset included) or, on a
+        free joint, about any axis through its centre of mass. Its mass matrix would be singular (a
+        LinAlgError with no place named). Checked where the body carries nothing else (no joint hangs on it,
+        no constraint holds it), where the body alone decides; the build's mass-matrix check covers the rest."""
+        hung = {j.parent for j in joints.values() if j is not None}
+        held = set()
+        for c in constraints_raw.values():
+            if isinstance(c, dict):
+                held.update(str(c.get(k)) for k in ("body1", "body2"))
+        for jname, j in joints.items():
+            if j is None or j.child is None or jname in self.driven or j.type not in (JointType.REVOLUTE,
+                                                                                       JointType.FREE):
+                continue
+            b = bodies.get(j.child)
+            if b is None or b.inertia is None or {jname, j.child} & hung or j.child in held:
+                continue
+            ri = b.inertia
+            c = np.asarray(ri.com, float)
+            Ic = np.asarray(ri.inertia, float)
+            scale = max(float(np.trace(Ic)), ri.mass * float(c @ c), 0.0)
+            p = ("bodies", j.child, "inertia")
+            if j.type is JointType.REVOLUTE:
+                a = np.asarray(j.axis, float)
+                Io = Ic + ri.mass * (float(c @ c) * np.eye(3) - np.outer(c, c))
+                about = float(a @ Io @ a)
+                if about <= 1e-12 * scale or about <= 0.0:
+                    self.err(p, f"expected a moment of inertia about the axis [{', '.join(f'{x:g}' for x in a)}] "
+                                f"of joint '{jname}' (revolute, undriven: that rotation is free) greater than 0, got "
+                                f"{about:.3g} kg m^2 about it (inertia and com together); the mass matrix would be "
+                                f"singular: give that moment, or drive the joint")
+            else:
+                ev = np.linalg.eigvalsh(0.5 * (Ic + Ic.T))
+                if ev[0] <= 1e-12 * max(ev[-1], 0.0) or ev[-1] <= 0.0:
+                    self.err(p, f"expected principal moments all greater than 0 for a body on the free joint "
+                                f"'{jname}' (every rotation is free), got {np.array2string(ev, precision=4)} "
+                                f"kg m^2; the mass matrix would be singular")
 
     # ---- drivers
 
