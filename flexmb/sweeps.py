@@ -1,10 +1,14 @@
 """Parameter sweeps: one scenario run for every combination of values of some of its keys.
 
-A sweep is a list of *cases*, each the scenario with ``--set``-style overrides. Cases run on a local process
-pool (``workers``), in this process (``workers=1``), or on a Dask distributed cluster (a ``client`` or a
-scheduler address); every case writes its own run directory ``<out>/runs/<case>/`` (results.h5,
-summary.json, and ``outcome.json`` last: its presence marks the case finished, so a sweep run again
-resumes: finished cases with the same overrides are not recomputed). The outcomes gather into one dataset,
+A sweep is a list of *cases*, each the scenario with overrides (``flexmb.load``'s two forms, a dict
+``{dotted.key: value}`` or a list of ``"KEY=VALUE"``, everywhere). Cases run on a local process pool
+(``workers``), in this process (``workers=1``), or on a Dask distributed cluster (a ``client`` or a scheduler
+address); every case writes its own run directory ``<out>/runs/<case>/`` (results.h5, summary.json, and
+``outcome.json`` last, atomically). A sweep run again resumes: a case is read back instead of run only if its
+outcome says ``finished`` (it ran to its end: complete, the simulation failed, or the model could not be
+built; never an interrupted case, a lost one or an unexpected error) and its fingerprint is unchanged: the
+hash of flexmb's version, the overrides, ``keep`` and the content of every file the scenario reads (the
+scenario, its model files, mesh files: ``Scenario.inputs``). The outcomes gather into one dataset,
 ``<out>/sweep.h5``, that ``xarray.open_dataset(path, engine="h5netcdf")`` reads:
 
 - one dimension per varied key, named by its dotted path, with the values in SI units as coordinates
@@ -15,10 +19,14 @@ resumes: finished cases with the same overrides are not recomputed). The outcome
   ``status`` (the case's exit code: 0, 2 bad input, 3 the simulation failed, 1 anything else),
   ``message`` (text), ``case`` (the run directory's name), ``wall_time_s``.
 
-A failing case is recorded and the sweep goes on. Cases are deterministic, so the dataset is the same
-whatever the scheduler and the number of workers (tested). The workers of a Dask cluster write into the
-output directory: they need to see the same file system (true of a LocalCluster, of a cluster on shared
-storage).
+A failing case is recorded and the sweep goes on. On the local pool a worker process that dies (killed,
+out of memory, a crash) takes only its own case with it: the worker is replaced and the case runs again, at
+most ``RETRIES`` times more, then it is recorded lost (status 1, message ``lost: ...``). SIGINT, SIGTERM and
+SIGHUP stop the sweep in every mode (``SweepInterrupted``): the running cases are recorded interrupted, not
+finished, and no sweep.h5 is written; a Dask scheduler that goes away stops it too (``SchedulerLost``).
+Cases are deterministic, so the dataset is the same whatever the scheduler and the number of workers
+(tested). The workers of a Dask cluster write into the output directory: they need to see the same file
+system (true of a LocalCluster, of a cluster on shared storage).
 """
 from __future__ import annotations
 
@@ -27,13 +35,18 @@ import itertools
 import json
 import os
 import re
+import signal
+import threading
 import time
+import uuid
+from collections import Counter, deque
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .errors import ModelError, ScenarioError
+from .errors import FlexmbError, ModelError, ScenarioError
 
 OUTCOME = "outcome.json"
 DATASET = "sweep.h5"
@@ -141,7 +154,8 @@ def make_axis(key: str, spec) -> Axis:
 
 @dataclass(frozen=True)
 class Case:
-    """One run: its index, run directory name, overrides (``KEY=VALUE``) and position in the grid."""
+    """One run: its index, run directory name, its own overrides (``KEY=VALUE``: the varied keys' values;
+    the sweep's common overrides are applied before them) and position in the grid."""
     index: int
     name: str
     overrides: tuple[str, ...]
@@ -176,81 +190,240 @@ def plan(axes: list[Axis], *, zip_axes: bool = False, base=()) -> list[Case]:
 def validate(scenario_path, base_overrides, axes: list[Axis]) -> None:
     """Load the scenario with each value of each key alone (the others at the scenario's own values):
     a bad key or value stops the sweep before any case runs (``ScenarioError``: the loader's lines,
-    prefixed with the --vary it came from)."""
+    prefixed with the --vary it came from). ``base_overrides``: either form (``override_pairs``)."""
     from .scenario import load_scenario
+    base = override_pairs(base_overrides)
     for a in axes:
         for item in a.items:
             try:
-                load_scenario(scenario_path, list(base_overrides) + key_overrides(a.key, item))
+                load_scenario(scenario_path, loadable(base, _split(key_overrides(a.key, item))))
             except (ScenarioError, ModelError) as exc:
                 lines = getattr(exc, "problems", None) or str(exc).splitlines()
                 raise ScenarioError([f"--vary {a.key}={item}: {line.replace(f'--set {a.key}', a.key, 1)}"
                                      for line in lines]) from None
 
 
+# ---------------------------------------------------------------------------- overrides
+def override_pairs(overrides) -> tuple[tuple[str, object], ...]:
+    """The overrides in either of ``load_scenario``'s two forms as ``(key, value)`` pairs, in order.
+
+    Parameters
+    ----------
+    overrides : dict, list of str, str or None
+        ``{dotted.key: value}`` (text values are YAML, anything else is used as it is) or ``["KEY=VALUE",
+        ...]`` (the CLI's ``--set``; VALUE is YAML text; one string alone is a list of one), exactly as
+        ``flexmb.load`` takes them.
+
+    Returns
+    -------
+    tuple of (str, object)
+        The keys stripped, the values as given (a list item's VALUE stays text): the pairs mean to the loader
+        what ``overrides`` means.
+
+    Raises
+    ------
+    ScenarioError
+        One line per item that is not ``KEY=VALUE``, or a value of another type.
+    """
+    from .units import show_value
+    if overrides is None:
+        return ()
+    if isinstance(overrides, Mapping):
+        return tuple((str(k).strip(), v) for k, v in overrides.items())
+    if isinstance(overrides, str):
+        overrides = [overrides]
+    if not isinstance(overrides, (list, tuple)):
+        raise ScenarioError([f"overrides: expected a dict {{dotted.key: value}} or a list of 'KEY=VALUE' strings, "
+                             f"got {type(overrides).__name__} {show_value(overrides)}"])
+    pairs, bad = [], []
+    for item in overrides:
+        if not isinstance(item, str) or "=" not in item:
+            bad.append(f"--set {show_value(item)}: expected KEY=VALUE (e.g. drivers.spin.speed='10000 rpm')")
+            continue
+        k, v = item.split("=", 1)
+        pairs.append((k.strip(), v))
+    if bad:
+        raise ScenarioError(bad)
+    return tuple(pairs)
+
+
+def loadable(*groups) -> dict:
+    """One dict for ``load_scenario`` from groups of ``(key, value)`` pairs, applied in order: a key given
+    again takes its later value and its later place (as a later ``--set`` of the same key wins)."""
+    out: dict = {}
+    for pairs in groups:
+        for k, v in pairs:
+            out.pop(k, None)
+            out[k] = v
+    return out
+
+
+def _split(items) -> tuple[tuple[str, str], ...]:
+    """``KEY=VALUE`` strings of an axis -> pairs (the keys are checked when the axis is made)."""
+    return tuple((k.strip(), v) for k, _, v in (s.partition("=") for s in items))
+
+
 # ---------------------------------------------------------------------------- one case
-def _fingerprint(scenario_path, overrides, text: str | None = None) -> str:
-    """Hash of the scenario file's text (read unless given) and the case's overrides."""
-    text = Path(scenario_path).read_text(encoding="utf-8") if text is None else text
-    h = hashlib.sha256(text.encode())
-    h.update(json.dumps(list(overrides)).encode())
-    return h.hexdigest()
+def fingerprint(scenario_path, overrides, inputs, keep: str = "all") -> str:
+    """What a case's result depends on, hashed (SHA-256, hex): flexmb's version, the scenario file's absolute
+    path, the overrides (either form, ``override_pairs``), the content of every file the loader read for the
+    case (``Scenario.inputs``: the scenario, its model files, mesh files; their SHA-256) and ``keep``."""
+    from ._version import __version__
+    doc = {"flexmb": __version__, "scenario": os.path.abspath(os.fspath(scenario_path)),
+           "overrides": [[k, v] for k, v in loadable(override_pairs(overrides)).items()],
+           "inputs": [[str(p), str(h)] for p, h in inputs], "keep": keep}
+    return hashlib.sha256(json.dumps(doc, default=repr, sort_keys=True).encode()).hexdigest()
 
 
-def finished(case_dir: Path, fingerprint: str) -> dict | None:
-    """The recorded outcome of a finished case with this fingerprint, or None."""
+def _recorded(case_dir: Path) -> dict | None:
     try:
-        out = json.loads((Path(case_dir) / OUTCOME).read_text())
+        out = json.loads((Path(case_dir) / OUTCOME).read_text(encoding="utf-8"))
     except (OSError, ValueError):
+        return None
+    return out if isinstance(out, dict) else None
+
+
+def finished(case_dir: Path, fingerprint: str | None) -> dict | None:
+    """The recorded outcome of a case that finished with this fingerprint, or None (no outcome, another
+    fingerprint, or a case recorded as not finished: interrupted, an unexpected error, an unreadable
+    scenario; an outcome file of flexmb < 0.6.1 has no ``finished`` and counts as not finished)."""
+    out = _recorded(case_dir)
+    if out is None or out.get("finished") is not True or fingerprint is None:
         return None
     return out if out.get("fingerprint") == fingerprint else None
 
 
-def run_case(scenario_path: str, overrides: tuple[str, ...], case_dir: str, keep: str = "all",
-             fingerprint: str | None = None) -> dict:
-    """Run one case in this process and record it; returns the outcome ``{status, message, max_abs,
-    wall_time_s, fingerprint, overrides, resumed}`` (``max_abs``: {'body/coordinate': value}). Never raises
-    for a failing case: the failure is the outcome. ``fingerprint``: the case's, if the caller has it."""
-    from .output import _write_json, write_partial, write_run
+def resumable(scenario_path, overrides, case_dir, keep: str = "all") -> dict | None:
+    """The outcome of a case to read back instead of running it: recorded finished, with the fingerprint the
+    case has now (the scenario loaded again with its overrides: every file it reads hashed as it is now).
+    None when there is none or anything it depends on changed (or the case no longer loads)."""
     from .scenario import load_scenario
+    out = _recorded(case_dir)
+    if out is None or out.get("finished") is not True:
+        return None
+    overrides = loadable(override_pairs(overrides))
+    try:
+        sc = load_scenario(scenario_path, overrides)
+    except (ScenarioError, ModelError):
+        return None
+    return finished(case_dir, fingerprint(scenario_path, overrides, sc.inputs, keep))
+
+
+def _one_line(exc) -> str:
+    return " ".join("; ".join(getattr(exc, "problems", None) or str(exc).splitlines()).split())
+
+
+def _record(case_dir: Path, out: dict) -> dict:
+    """Write the outcome file atomically (temporary file + rename: ``flexmb.results.atomic_write``); NaN is
+    written as null. The outcome file is the last file a case writes."""
+    from .output import _write_json
+    case_dir.mkdir(parents=True, exist_ok=True)
+    clean = dict(out, max_abs={k: (v if v is not None and np.isfinite(v) else None)
+                               for k, v in out.get("max_abs", {}).items()},
+                 overrides=json.loads(json.dumps(out.get("overrides", {}), default=repr)))
+    w = clean.get("wall_time_s")
+    clean["wall_time_s"] = w if w is not None and np.isfinite(w) else None
+    _write_json(clean, case_dir / OUTCOME)
+    return dict(out, resumed=False)
+
+
+def run_case(scenario_path: str, overrides, case_dir: str, keep: str = "all") -> dict:
+    """Run one case in this process and record it in ``case_dir/outcome.json``.
+
+    Parameters
+    ----------
+    scenario_path : str
+        The scenario file.
+    overrides : dict or list of str
+        The case's overrides, either form (``override_pairs``).
+    case_dir : str
+        Its run directory: results.h5 and summary.json (or the partial files of a failed or interrupted run),
+        then outcome.json, written last and atomically.
+    keep : str
+        The histories results.h5 keeps (``check_keep``).
+
+    Returns
+    -------
+    dict
+        ``{status, message, max_abs, wall_time_s, fingerprint, overrides, finished, resumed}``: ``status`` the
+        case's exit code (0 complete, 2 bad input, 3 the simulation failed, 1 anything else), ``max_abs``
+        ``{'body/coordinate': m or rad}``, ``finished`` whether a later run may read it back instead of running
+        it (true for 0, 3 and a model the loader read but could not build; false for 1 and for a scenario that
+        did not load). A case already finished with the same fingerprint is read back (``resumed``). Never
+        raises for a failing case: the failure is the outcome.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C (or SIGTERM/SIGHUP, turned into it by the sweep) during the case: recorded first as interrupted
+        (``finished`` false, status 130, what was integrated in results.partial.h5 with status
+        'interrupted'), never as finished.
+    """
     from .engine import simulate
     from .errors import SimulationFailed
+    from .output import PARTIAL_RESULTS, write_partial, write_run, _write_json
+    from .scenario import load_scenario
     case_dir = Path(case_dir)
-    fp = fingerprint or _fingerprint(scenario_path, overrides)
-    done = finished(case_dir, fp)
-    if done is not None:
-        return dict(done, resumed=True)
+    overrides = loadable(override_pairs(overrides))
     t0 = time.perf_counter()
-    status, message, max_abs = 0, "", {}
+
+    def outcome(status, message, max_abs=None, *, fp=None, done=True):
+        return {"status": status, "message": message, "max_abs": max_abs or {},
+                "wall_time_s": time.perf_counter() - t0, "fingerprint": fp, "overrides": overrides,
+                "finished": done}
+
+    fp = None
     try:
-        sc = load_scenario(scenario_path, list(overrides))
+        try:
+            sc = load_scenario(scenario_path, overrides)
+        except (ScenarioError, ModelError) as exc:     # which files it reads is unknown: never read back
+            (case_dir / OUTCOME).unlink(missing_ok=True)
+            return _record(case_dir, outcome(2, _one_line(exc), done=False))
+        fp = fingerprint(scenario_path, overrides, sc.inputs, keep)
+        done = finished(case_dir, fp)
+        if done is not None:
+            return dict(done, resumed=True)
+        (case_dir / OUTCOME).unlink(missing_ok=True)   # from here on the directory is "not finished"
         try:
             res = simulate(sc)
         except SimulationFailed as exc:
-            status, message = 3, " ".join(str(exc).split())
+            message, max_abs = " ".join(str(exc).split()), {}
             if exc.partial is not None:
                 exc.partial.status, exc.partial.message = "failed", exc.partial.message or message
                 max_abs = _max_abs(exc.partial)
                 write_partial(_kept(exc.partial, keep), case_dir)
+            return _record(case_dir, outcome(3, message, max_abs, fp=fp))
+        if res.status == "interrupted":
+            message = (f"interrupted at t = {res.time_reached:.6g} s of {res.t_end:.6g} s; not finished: "
+                       "the next run of the sweep runs it again")
+            if len(res.time):
+                res.message = res.message or "interrupted"
+                write_partial(_kept(res, keep), case_dir)
+                message += f" (what was integrated is in {PARTIAL_RESULTS}, status 'interrupted')"
+            _record(case_dir, outcome(130, message, _max_abs(res), fp=fp, done=False))
+            raise _Recorded
+        max_abs = _max_abs(res)
+        if keep == "none":
+            case_dir.mkdir(parents=True, exist_ok=True)
+            _write_json(res.summary(), case_dir / "summary.json")
         else:
-            max_abs = _max_abs(res)
-            if res.warnings:
-                message = "; ".join(res.warnings)
-            if keep == "none":
-                case_dir.mkdir(parents=True, exist_ok=True)
-                _write_json(res.summary(), case_dir / "summary.json")
-            else:
-                write_run(_kept(res, keep), case_dir, plots=False, animation=False)
-    except (ScenarioError, ModelError) as exc:
-        status = 2
-        message = " ".join("; ".join(getattr(exc, "problems", None) or str(exc).splitlines()).split())
+            write_run(_kept(res, keep), case_dir, plots=False, animation=False)
+        return _record(case_dir, outcome(0, "; ".join(res.warnings), max_abs, fp=fp))
+    except _Recorded:
+        raise KeyboardInterrupt from None
+    except KeyboardInterrupt:
+        _record(case_dir, outcome(130, "interrupted before its integration ended; not finished: the next run "
+                                       "of the sweep runs it again", fp=fp, done=False))
+        raise
+    except (ScenarioError, ModelError) as exc:          # the model did not build: deterministic, read back
+        return _record(case_dir, outcome(2, _one_line(exc), fp=fp))
     except Exception as exc:                   # noqa: BLE001 - a case's failure is its outcome
-        status, message = 1, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
-    out = {"status": status, "message": message, "max_abs": max_abs,
-           "wall_time_s": time.perf_counter() - t0, "fingerprint": fp, "overrides": list(overrides)}
-    case_dir.mkdir(parents=True, exist_ok=True)
-    _write_json(out, case_dir / OUTCOME)
-    return dict(out, resumed=False)
+        return _record(case_dir, outcome(1, f"{type(exc).__name__}: {' '.join(str(exc).split())}", fp=fp,
+                                         done=False))
+
+
+class _Recorded(Exception):
+    """Internal: the interrupted case is recorded; ``run_case`` raises KeyboardInterrupt."""
 
 
 def _max_abs(res) -> dict:
@@ -285,7 +458,78 @@ def check_keep(keep: str) -> str:
     return keep
 
 
-# ---------------------------------------------------------------------------- running many
+# ---------------------------------------------------------------------------- stopping
+SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
+RETRIES = 2           # a case whose worker process dies runs again at most this many times, then it is lost
+GRACE_S = 10.0        # after a stop signal, how long the workers get to record their cases interrupted
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C, SIGTERM or SIGHUP stopped a sweep. ``signal``: its name; ``finished``: the cases finished and
+    on disk (read back by the next run); ``interrupted``: the cases that were running, recorded interrupted
+    (not finished); ``total``; ``out_dir``. No sweep.h5 is written; running the sweep again resumes."""
+
+    def __init__(self, signal_name: str, finished: int, interrupted: int, total: int, out_dir, *,
+                 how: str = "recorded interrupted (not finished)"):
+        self.signal, self.finished, self.interrupted, self.total = signal_name, finished, interrupted, total
+        self.out_dir, self.how = Path(out_dir), how
+        super().__init__(self.line())
+
+    def line(self) -> str:
+        return (f"interrupted ({self.signal}): {self.finished} of {self.total} cases finished and kept in "
+                f"{self.out_dir / 'runs'}; {self.interrupted} running case(s) {self.how}; sweep.h5 not written; "
+                "run the same sweep again to resume")
+
+
+class SchedulerLost(FlexmbError):
+    """The Dask scheduler went away during a sweep: the cases it had are lost. ``finished``, ``total``,
+    ``out_dir``, ``address``. No sweep.h5 is written; running the sweep again resumes."""
+
+    def __init__(self, address: str, finished: int, total: int, out_dir, reason: str):
+        self.address, self.finished, self.total, self.out_dir = address, finished, total, Path(out_dir)
+        super().__init__(
+            f"lost the Dask scheduler {address} ({reason}): {finished} of {total} cases finished and kept in "
+            f"{self.out_dir / 'runs'}; sweep.h5 not written; start the scheduler again (or leave out the "
+            "scheduler to use the local pool) and run the same sweep again to resume")
+
+
+class stop_on_signals:
+    """Context manager: SIGINT, SIGTERM and SIGHUP raise ``KeyboardInterrupt`` in the main thread (a signal
+    that was ignored when it was entered, as under ``nohup``, stays ignored); ``signal`` holds the name of the
+    first one received. Entered again while active (or outside the main thread) it changes nothing and gives
+    the active one."""
+    _active = None
+
+    def __init__(self):
+        self.signal = None
+        self._old = {}
+
+    def __enter__(self):
+        if stop_on_signals._active is not None:
+            return stop_on_signals._active
+        if threading.current_thread() is not threading.main_thread():
+            return self
+        for s in SIGNALS:
+            old = signal.getsignal(s)
+            if old is not signal.SIG_IGN:
+                self._old[s] = signal.signal(s, self._handler)
+        stop_on_signals._active = self
+        return self
+
+    def _handler(self, signum, frame):
+        self.signal = self.signal or signal.Signals(signum).name
+        raise KeyboardInterrupt(self.signal)
+
+    def __exit__(self, *exc):
+        if stop_on_signals._active is self:
+            for s, old in self._old.items():
+                signal.signal(s, old)
+            self._old.clear()
+            stop_on_signals._active = None
+        return False
+
+
+# ---------------------------------------------------------------------------- the local pool
 def _pool_context():
     """Worker processes forked from a server that has imported the engine once ('forkserver', preloaded:
     a worker starts in milliseconds and never shares a parent's threads); 'spawn' where there is none."""
@@ -297,6 +541,216 @@ def _pool_context():
     ctx.set_forkserver_preload(["flexmb.sweeps", "flexmb.engine", "flexmb.scenario", "flexmb.output"])
     return ctx
 
+
+def _worker_main(conn) -> None:
+    """A pool worker: run ``(function, args)`` jobs from ``conn`` until it closes or sends None. A stop signal
+    (SIGINT, SIGTERM, SIGHUP, unless ignored when the worker started; SIGUSR1: the parent's stop request)
+    interrupts the running case once and is ignored between cases: the parent decides when the pool stops.
+    Replies ``('done', outcome)``, ``('interrupted', None)`` or ``('error', text)``."""
+    armed = [False]
+
+    def stop(signum, frame):
+        if armed[0]:
+            armed[0] = False
+            raise KeyboardInterrupt(signal.Signals(signum).name)
+    for s in SIGNALS:
+        if signal.getsignal(s) is not signal.SIG_IGN:
+            signal.signal(s, stop)
+    if hasattr(signal, "SIGUSR1"):
+        signal.signal(signal.SIGUSR1, stop)
+    while True:
+        try:
+            job = conn.recv()
+        except (EOFError, OSError):
+            return
+        if job is None:
+            return
+        fn, args = job
+        try:
+            try:
+                armed[0] = True
+                reply = ("done", fn(*args))
+            finally:
+                armed[0] = False
+        except KeyboardInterrupt:
+            reply = ("interrupted", None)
+        except BaseException as exc:               # noqa: BLE001 - reported, the worker goes on
+            reply = ("error", f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+        try:
+            conn.send(reply)
+        except (OSError, ValueError):
+            return
+
+
+class _Worker:
+    """One pool process, its end of the pipe and the case it runs (an index, or None when idle)."""
+
+    def __init__(self, ctx):
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=_worker_main, args=(child,), daemon=True, name="flexmb-sweep-worker")
+        self.proc.start()
+        child.close()
+        self.case = None
+
+    def receive(self):
+        """The worker's reply, or None if it died without one."""
+        try:
+            if self.conn.poll(0):
+                return self.conn.recv()
+        except (EOFError, OSError):
+            pass
+        return None
+
+    def died_how(self) -> str:
+        self.proc.join(1.0)
+        code = self.proc.exitcode
+        if code is None:
+            return "stopped answering"
+        if code < 0:
+            try:
+                return f"killed by {signal.Signals(-code).name}"
+            except ValueError:
+                return f"killed by signal {-code}"
+        return f"exited with code {code}"
+
+    def close(self, *, kill: bool = False) -> None:
+        if self.proc.is_alive() and not kill:
+            try:
+                self.conn.send(None)
+            except (OSError, ValueError):
+                pass
+            self.proc.join(2.0)
+        if self.proc.is_alive():
+            self.proc.kill()
+            self.proc.join(2.0)
+        self.conn.close()
+
+
+def _lost(deaths: int, how: str) -> dict:
+    """The outcome of a case whose worker process died ``deaths`` times (not written: the next run runs it)."""
+    return {"status": 1, "message": f"lost: its worker process died {deaths} time(s) running it (last: {how}); "
+                                    "not finished: the next run of the sweep runs it again",
+            "max_abs": {}, "wall_time_s": float("nan"), "resumed": False, "finished": False, "lost": True}
+
+
+def _error(text: str) -> dict:
+    return {"status": 1, "message": text, "max_abs": {}, "wall_time_s": float("nan"), "resumed": False,
+            "finished": False}
+
+
+def _run_pool(fn, jobs: dict, n: int, done, *, retries: int = RETRIES) -> None:
+    """Run ``fn(*jobs[i])`` for every i on ``n`` worker processes, ``done(i, outcome)`` as each ends. A worker
+    that dies takes only its own case with it: the worker is replaced and the case runs again, at most
+    ``retries`` times more, then it is lost (``_lost``). A stop signal (``KeyboardInterrupt`` here, or a
+    worker reporting its case interrupted): no more cases start, the running ones are asked to stop and get
+    ``GRACE_S`` to record themselves interrupted (a second signal cuts that short), then the workers are
+    killed; raises ``_Stopped`` with the cases that were running."""
+    from multiprocessing.connection import wait
+    ctx = _pool_context()
+    pending = deque(jobs)
+    deaths: Counter = Counter()
+    workers: list[_Worker] = []
+    stopped: list = []                                # cases their workers reported interrupted
+
+    def start(w, i) -> bool:
+        try:
+            w.conn.send((fn, jobs[i]))
+        except (OSError, ValueError):                # the worker is gone: the caller replaces it
+            return False
+        except Exception as exc:                   # noqa: BLE001 - cannot be pickled: the case's failure
+            done(i, _error(f"cannot send the case to a worker: {type(exc).__name__}: {exc}"))
+            return True
+        w.case = i
+        return True
+
+    try:
+        while pending or any(w.case is not None for w in workers):
+            for w in list(workers):                   # idle workers that died are replaced
+                if w.case is None and not w.proc.is_alive():
+                    workers.remove(w)
+                    w.close(kill=True)
+            while pending and (len(workers) < n or any(w.case is None for w in workers)):
+                w = next((w for w in workers if w.case is None), None)
+                if w is None:
+                    w = _Worker(ctx)
+                    workers.append(w)
+                i = pending.popleft()
+                if not start(w, i):
+                    pending.appendleft(i)
+                    workers.remove(w)
+                    w.close(kill=True)
+            busy = [w for w in workers if w.case is not None]
+            if not busy:
+                continue
+            ready = set(wait([w.conn for w in busy] + [w.proc.sentinel for w in busy]))
+            for w in busy:
+                if w.conn not in ready and w.proc.sentinel not in ready:
+                    continue
+                reply, i = w.receive(), w.case
+                if reply is None:                     # the worker died with the case
+                    w.case = None
+                    how = w.died_how()
+                    workers.remove(w)
+                    w.close(kill=True)
+                    deaths[i] += 1
+                    if deaths[i] <= retries:
+                        pending.appendleft(i)
+                    else:
+                        done(i, _lost(deaths[i], how))
+                    continue
+                kind, value = reply
+                w.case = None
+                if kind == "interrupted":             # someone stopped this case: the sweep stops
+                    stopped.append(i)
+                    raise KeyboardInterrupt("a worker was interrupted")
+                done(i, value if kind == "done" else _error(f"the case's worker failed: {value}"))
+    except KeyboardInterrupt:
+        running = stopped + _stop_workers(workers, done)
+        raise _Stopped(running) from None
+    finally:
+        for w in workers:
+            w.close(kill=w.case is not None)
+
+
+class _Stopped(Exception):
+    """Internal: the pool stopped on a signal; ``running``: the cases that were running."""
+
+    def __init__(self, running):
+        super().__init__(running)
+        self.running = running
+
+
+def _stop_workers(workers, done) -> list:
+    """Ask the busy workers to stop (SIGUSR1, or SIGINT without it) and collect their replies for at most
+    ``GRACE_S`` (a case that finished meanwhile is ``done``); returns the cases that were running."""
+    from multiprocessing.connection import wait
+    busy = [w for w in workers if w.case is not None]
+    running = [w.case for w in busy]
+    ask = getattr(signal, "SIGUSR1", signal.SIGINT)
+    for w in busy:
+        try:
+            os.kill(w.proc.pid, ask)
+        except OSError:
+            pass
+    deadline = time.monotonic() + GRACE_S
+    try:
+        while busy and time.monotonic() < deadline:
+            ready = set(wait([w.conn for w in busy] + [w.proc.sentinel for w in busy],
+                             timeout=max(0.0, deadline - time.monotonic())))
+            for w in [w for w in busy if w.conn in ready or w.proc.sentinel in ready]:
+                reply = w.receive()
+                if reply is not None and reply[0] == "done":
+                    done(w.case, reply[1])
+                    running.remove(w.case)
+                busy.remove(w)
+                if reply is not None:
+                    w.case = None
+    except KeyboardInterrupt:                         # a second signal: stop waiting
+        pass
+    return running
+
+
+# ---------------------------------------------------------------------------- running many
 def _connect(scheduler, where="--scheduler"):
     """A ``distributed.Client`` for an address; ``ScenarioError`` (exit 2) if it cannot connect. ``where``
     names where the address came from (the option, or the scenario's ``dask.scheduler``)."""
@@ -311,79 +765,112 @@ def _connect(scheduler, where="--scheduler"):
                              f"({type(exc).__name__}: {' '.join(str(exc).split())})"]) from None
 
 
-def _lost(exc) -> dict:
-    """The outcome of a case whose worker failed (not written to disk: the next run recomputes it)."""
-    return {"status": 1, "message": f"the case's worker failed: {type(exc).__name__}: {' '.join(str(exc).split())}",
-            "max_abs": {}, "wall_time_s": float("nan"), "resumed": False}
+def _scheduler_gone(client, exc) -> str | None:
+    """Why the cluster lost a case, if it is the scheduler that went away (else None: the case's own loss)."""
+    if getattr(exc, "reason", None) == "scheduler-connection-lost":
+        return "the connection to it was lost"
+    status = str(getattr(client, "status", "running"))
+    if status not in ("running", "Status.running"):
+        return f"the client is {status.split('.')[-1]}"
+    return None
 
 
 def execute(scenario_path, cases: list[Case], out_dir: Path, *, keep="all", workers=None, client=None,
-            progress=None) -> list[dict]:
-    """Run the cases (skipping finished ones) and return their outcomes in case order. ``progress(done,
-    total, failed)`` after each case. Ctrl-C stops submitting and waiting (finished cases stay on disk)."""
+            progress=None, overrides=(), retries: int = RETRIES) -> list[dict]:
+    """Run the cases (reading back the finished ones, ``resumable``) and return their outcomes in case order.
+
+    ``overrides``: applied to every case before its own (either form). ``progress(done, total, failed)`` after
+    each case. On the local pool a case whose worker process dies runs again (``retries`` times at most), then
+    is recorded lost (status 1, ``lost``); the other workers' cases go on.
+
+    Raises
+    ------
+    SweepInterrupted
+        On SIGINT/SIGTERM/SIGHUP (``stop_on_signals``) or a KeyboardInterrupt from ``progress``: the sweep
+        stops in every mode; the running cases are recorded interrupted (not finished) in this process and on
+        the local pool; on Dask they are cancelled.
+    SchedulerLost
+        The Dask scheduler went away.
+    """
     scenario_path = os.fspath(scenario_path)
     runs = Path(out_dir) / "runs"
-    text = Path(scenario_path).read_text(encoding="utf-8")
-    args = [(scenario_path, c.overrides, os.fspath(runs / c.name), keep, _fingerprint(scenario_path, c.overrides, text))
-            for c in cases]
+    base = override_pairs(overrides)
+    args = [(scenario_path, loadable(base, _split(c.overrides)), os.fspath(runs / c.name), keep) for c in cases]
     outcomes: list[dict | None] = [None] * len(cases)
-    todo = []
-    for i, a in enumerate(args):                          # finished cases are read, not sent anywhere
-        done = finished(Path(a[2]), a[4])
-        if done is not None:
-            outcomes[i] = dict(done, resumed=True)
-        else:
-            todo.append(i)
-    failed = sum(1 for o in outcomes if o is not None and o["status"])
+    failed = [0]
+
+    def record(i, outcome):
+        outcomes[i] = outcome
+        failed[0] += bool(outcome["status"])
+        tick()
 
     def tick():
         if progress is not None:
-            progress(sum(o is not None for o in outcomes), len(cases), failed)
-    tick()
-    if not todo:
-        return outcomes
-    if client is not None:
-        from distributed import as_completed
-        futures = {client.submit(run_case, *args[i], pure=False, key=f"flexmb-{cases[i].name}-{args[i][4][:12]}"): i
-                   for i in todo}
+            progress(sum(o is not None for o in outcomes), len(cases), failed[0])
+
+    with stop_on_signals() as stop:
+        running = [0, "recorded interrupted (not finished)"]
         try:
-            for fut in as_completed(futures):
-                i = futures[fut]
-                try:
-                    outcomes[i] = fut.result()
-                except Exception as exc:            # noqa: BLE001 - a lost worker: recorded, the rest go on
-                    outcomes[i] = _lost(exc)
-                failed += bool(outcomes[i]["status"])
-                tick()
-        finally:
-            for fut in futures:
-                if not fut.done():
-                    fut.cancel()
-        return outcomes
-    n = workers or os.cpu_count() or 1
-    if n == 1 or len(todo) == 1:
-        for i in todo:
-            outcomes[i] = run_case(*args[i])
-            failed += bool(outcomes[i]["status"])
+            todo = []
+            for i, a in enumerate(args):                  # finished cases are read, not sent anywhere
+                done = resumable(*a)
+                if done is not None:
+                    outcomes[i] = dict(done, resumed=True)
+                    failed[0] += bool(done["status"])
+                else:
+                    todo.append(i)
             tick()
-        return outcomes
-    import concurrent.futures as cf
-    with cf.ProcessPoolExecutor(max_workers=min(n, len(todo)), mp_context=_pool_context()) as pool:
-        futures = {pool.submit(run_case, *args[i]): i for i in todo}
-        try:
-            for fut in cf.as_completed(futures):
-                i = futures[fut]
+            if not todo:
+                return outcomes
+            fn = run_case                     # looked up now: a test may monkeypatch flexmb.sweeps.run_case
+            if client is not None:
+                _execute_dask(client, fn, cases, args, todo, record, outcomes, out_dir, running)
+            elif (workers or os.cpu_count() or 1) == 1:
+                for i in todo:
+                    running[0] = 1
+                    outcome = fn(*args[i])
+                    running[0] = 0
+                    record(i, outcome)
+            else:
                 try:
-                    outcomes[i] = fut.result()
-                except Exception as exc:            # noqa: BLE001 - a worker died (BrokenProcessPool)
-                    outcomes[i] = _lost(exc)
-                failed += bool(outcomes[i]["status"])
-                tick()
-        except KeyboardInterrupt:
-            for fut in futures:
-                fut.cancel()
-            raise
+                    _run_pool(fn, {i: args[i] for i in todo}, min(workers or os.cpu_count() or 1, len(todo)),
+                              record, retries=retries)
+                except _Stopped as exc:
+                    running[0] = len(exc.running)
+                    raise KeyboardInterrupt from None
+        except KeyboardInterrupt as exc:
+            if isinstance(exc, SweepInterrupted):
+                raise
+            raise SweepInterrupted(stop.signal or "Ctrl-C", sum(1 for o in outcomes if o and o.get("finished")),
+                                   running[0], len(cases), out_dir, how=running[1]) from None
     return outcomes
+
+
+def _execute_dask(client, fn, cases, args, todo, record, outcomes, out_dir, running) -> None:
+    from distributed import as_completed
+    address = str(getattr(getattr(client, "scheduler", None), "address", None) or "?")
+    token = uuid.uuid4().hex[:12]                 # keys of this call only: never another sweep's result
+    futures = {client.submit(fn, *args[i], pure=False, key=f"flexmb-{cases[i].name}-{token}"): i for i in todo}
+    try:
+        for fut in as_completed(futures):
+            i = futures[fut]
+            try:
+                outcome = fut.result()
+            except Exception as exc:            # noqa: BLE001 - the cluster lost the case (or the scheduler)
+                gone = _scheduler_gone(client, exc)
+                if gone is not None:
+                    raise SchedulerLost(address, sum(1 for o in outcomes if o and o.get("finished")),
+                                        len(cases), out_dir, gone) from None
+                outcome = _error(f"the case's worker failed: {type(exc).__name__}: {' '.join(str(exc).split())}")
+                outcome["lost"] = True
+            record(i, outcome)
+    except KeyboardInterrupt:
+        running[:] = [sum(1 for f in futures if not f.done()), "cancelled on the cluster (not finished)"]
+        raise
+    finally:
+        for fut in futures:
+            if not fut.done():
+                fut.cancel()
 
 
 # ---------------------------------------------------------------------------- the dataset
@@ -409,8 +896,10 @@ def dataset(axes: list[Axis], cases: list[Case], outcomes: list[dict], *, zip_ax
     for c, o in zip(cases, outcomes):
         at = c.position
         for j, k in enumerate(names):
-            max_abs[at + (j,)] = o["max_abs"].get(k, np.nan)
-        status[at], message[at], case[at], wall[at] = int(o["status"]), o["message"], c.name, o["wall_time_s"]
+            v = o["max_abs"].get(k)
+            max_abs[at + (j,)] = np.nan if v is None else v
+        w = o.get("wall_time_s")
+        status[at], message[at], case[at], wall[at] = int(o["status"]), o["message"], c.name, np.nan if w is None else w
     coords = {"coordinate": ("coordinate", np.array(names, dtype=object))}
     for i, a in enumerate(axes):
         vals = np.array(a.values, float) if a.numeric else np.array(a.values, dtype=object)
@@ -490,40 +979,97 @@ def plot_sweep(ds, path: Path, *, title: str = "") -> Path:
     return path
 
 
+def _base(scenario, overrides):
+    """(scenario file, override pairs, the scenario loaded with them). A ``Scenario`` given instead of a path
+    must be what its file gives with these overrides (a sweep loads every case from the file): one loaded
+    with other overrides, or from a file that changed since, is refused, not silently replaced."""
+    from .scenario import load_scenario
+    from .units import show_value
+    is_path = isinstance(scenario, (str, os.PathLike))
+    source = scenario if is_path else getattr(scenario, "source", None)
+    if not source:
+        raise ScenarioError([f"scenario: expected a scenario file path or a Scenario loaded from a file, got "
+                             f"{type(scenario).__name__} {show_value(scenario) if is_path else ''}".rstrip()])
+    path = os.fspath(source)
+    pairs = override_pairs(overrides)
+    base = load_scenario(path, loadable(pairs))
+    if not is_path and (getattr(scenario, "resolved_yaml", None) != base.resolved_yaml
+                        or getattr(scenario, "inputs", None) != base.inputs):
+        given = json.dumps(loadable(pairs), default=repr)
+        raise ScenarioError([f"{path}: the Scenario given is not what this file gives with overrides={given} "
+                             "(it was loaded with other overrides, or a file it reads changed since); a sweep "
+                             "loads every case from the file: pass the file's path and its overrides"])
+    return path, pairs, base
+
+
 def sweep(scenario, vary, *, client=None, scheduler=None, workers=None, out=None, zip=False,  # noqa: A002
-          keep="all", overrides=(), progress=None, plots=False):
+          keep="all", overrides=None, progress=None, plots=False, retries=RETRIES):
     """Run a sweep and return its xarray Dataset (also written to ``<out>/sweep.h5``).
 
-    scenario: a scenario file path (or a loaded ``Scenario``, whose source file is used); vary: {key: SPEC}
-    (a list/range string as for ``--speeds``, or a list of values); client: a ``distributed.Client`` (or
-    ``scheduler``, its address; default: the scenario's ``dask.scheduler``, else a local process pool of
-    ``workers`` processes, the CPU count by default); out: the sweep directory (default
-    ``runs/<name>_sweep``); zip: pair the values instead of the grid; keep: which histories each case's
-    results.h5 keeps ('all', 'none' or groups); overrides: ``KEY=VALUE`` applied to every case.
+    Parameters
+    ----------
+    scenario : str, os.PathLike or Scenario
+        The scenario file (or a ``Scenario`` loaded from it with the same ``overrides``: every case is loaded
+        from the file).
+    vary : dict
+        ``{dotted.key: SPEC}``: a list/range string as for ``--speeds`` ('0:30000:16 rpm', '1e5, 1e6 N/m') or a
+        list of values.
+    client : distributed.Client, optional
+        Run the cases on its cluster; ``scheduler``: its address instead (default: the scenario's
+        ``dask.scheduler``, else a local process pool of ``workers`` processes, the CPU count by default;
+        ``workers=1``: in this process).
+    out : path-like, optional
+        The sweep directory (default ``runs/<name>_sweep``).
+    zip : bool
+        Pair the values instead of the grid.
+    keep : str
+        Which histories each case's results.h5 keeps ('all', 'none' or groups).
+    overrides : dict or list of str, optional
+        Applied to every case, in either form ``flexmb.load`` takes: ``{dotted.key: value}`` or
+        ``["KEY=VALUE", ...]``, with the same meaning.
+    progress : callable, optional
+        ``progress(done, total, failed)`` after each case.
+    plots : bool
+        Also write ``plots/sweep.png``.
+    retries : int
+        How many times a case whose worker process died runs again before it is recorded lost.
+
+    Returns
+    -------
+    xarray.Dataset
+        See the module docstring; ``status`` != 0 marks the cases that did not complete.
+
+    Raises
+    ------
+    ScenarioError
+        Bad input, before any case runs.
+    SweepInterrupted
+        Ctrl-C, SIGTERM or SIGHUP (a ``KeyboardInterrupt``): finished cases stay, no sweep.h5 is written.
+    SchedulerLost
+        The Dask scheduler went away during the sweep.
     """
     from ._version import __version__
-    from .scenario import load_scenario
-    path = os.fspath(getattr(scenario, "source", scenario) or scenario)
-    base = load_scenario(path, list(overrides))
+    path, pairs, base = _base(scenario, overrides)
     try:
         axes = [make_axis(k, v) for k, v in dict(vary).items()]
-        cases = plan(axes, zip_axes=zip, base=overrides)
+        cases = plan(axes, zip_axes=zip)
         keep = check_keep(keep)
     except ValueError as exc:
         raise ScenarioError([f"vary: {exc}"]) from None
-    validate(path, overrides, axes)
+    validate(path, loadable(pairs), axes)
     out_dir = Path(out) if out is not None else Path("runs") / f"{base.name}_sweep"
     own_client = None
     address = scheduler or (None if client is not None else base.dask_scheduler)
     if client is None and address:
         client = own_client = _connect(address, "--scheduler" if scheduler else f"{path}: dask.scheduler")
     try:
-        outcomes = execute(path, cases, out_dir, keep=keep, workers=workers, client=client, progress=progress)
+        outcomes = execute(path, cases, out_dir, keep=keep, workers=workers, client=client, progress=progress,
+                           overrides=loadable(pairs), retries=retries)
     finally:
         if own_client is not None:
             own_client.close()
     attrs = {"scenario": path, "name": base.name, "description": base.description,
-             "overrides": json.dumps(list(overrides)), "flexmb_version": __version__,
+             "overrides": json.dumps([[k, v] for k, v in pairs], default=repr), "flexmb_version": __version__,
              "varied": json.dumps([a.key for a in axes]), "zip": int(bool(zip))}
     ds = dataset(axes, cases, outcomes, zip_axes=zip, attrs=attrs)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -541,23 +1087,25 @@ def resumed_count(ds) -> int:
 
 
 # ---------------------------------------------------------------------------- modes over a second key
-def modes_sweep(scenario, key: str, spec, *, speeds=None, frame=None, joint=None, overrides=()):
+def modes_sweep(scenario, key: str, spec, *, speeds=None, frame=None, joint=None, overrides=None):
     """``flexmb.modes`` for every value of one more key (e.g. a bearing stiffness or a shaft diameter): an
     xarray Dataset with dims (key, speed, mode): ``frequencies`` (rad/s), ``growth_rates`` (1/s), ``whirl``,
     and ``critical_speeds`` (key, k) (rad/s, NaN-padded): the critical-speed map. The speeds are those of
-    the first value's analysis (``speeds`` or the scenario's ``modes.speeds``) for every value."""
+    the first value's analysis (``speeds`` or the scenario's ``modes.speeds``) for every value.
+    ``overrides``: applied to every value, in either form ``flexmb.load`` takes (a dict or ``KEY=VALUE``
+    strings); ``scenario``: a file path, or a ``Scenario`` loaded from it with the same overrides."""
     import xarray as xr
     from .linear import modes
     from .scenario import load_scenario
-    path = os.fspath(getattr(scenario, "source", scenario) or scenario)
+    path, pairs, _ = _base(scenario, overrides)
     try:
         axis = make_axis(key, spec)
     except ValueError as exc:
         raise ScenarioError([f"--vary {key}: {exc}"]) from None
-    validate(path, overrides, [axis])
+    validate(path, loadable(pairs), [axis])
     camps = []
     for item in axis.items:
-        sc = load_scenario(path, list(overrides) + key_overrides(key, item))
+        sc = load_scenario(path, loadable(pairs, _split(key_overrides(key, item))))
         camp = modes(sc, speeds if not camps else camps[0].speeds, frame, joint=joint)
         camps.append(camp)
     m = max(c.frequencies.shape[1] for c in camps)
