@@ -337,8 +337,9 @@ def run_case(scenario_path: str, overrides, case_dir: str, keep: str = "all") ->
     overrides : dict or list of str
         The case's overrides, either form (``override_pairs``).
     case_dir : str
-        Its run directory: results.h5 and summary.json (or the partial files of a failed or interrupted run),
-        then outcome.json, written last and atomically.
+        Its run directory: outcome.json first says the case is running (not finished), then results.h5 and
+        summary.json are written (or the partial files of a failed or interrupted run), then outcome.json
+        again, last and atomically, with the outcome.
     keep : str
         The histories results.h5 keeps (``check_keep``).
 
@@ -383,7 +384,8 @@ def run_case(scenario_path: str, overrides, case_dir: str, keep: str = "all") ->
         done = finished(case_dir, fp)
         if done is not None:
             return dict(done, resumed=True)
-        (case_dir / OUTCOME).unlink(missing_ok=True)   # from here on the directory is "not finished"
+        _record(case_dir, outcome(1, f"running since {time.strftime('%Y-%m-%d %H:%M:%S')} in process "
+                                     f"{os.getpid()}; not finished", fp=fp, done=False) | {"running": True})
         try:
             res = simulate(sc)
         except SimulationFailed as exc:

@@ -188,7 +188,7 @@ def test_cli_sweep_writes_the_dataset_plot_and_summary(tmp_path, capsys):
     code = cli.main(["sweep", SINGLE, "--vary", "drivers.spin.speed=1000, 1e7 rpm", "--out", str(out),
                      "--workers", "1", "--keep", "bodies"] + sum((["--set", s] for s in SHORT), []))
     text = capsys.readouterr().out
-    assert code == 0 and "2 cases (0 finished before, read back), 1 complete, 1 failed" in text
+    assert code == 3 and "2 cases (0 finished before, read back), 1 complete, 1 failed" in text   # 3: a case failed
     assert (out / "plots" / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     r = flexmb.Results.load(out / "runs" / "case0000" / "results.h5")
     assert r.joints == {} and "shaft" in r.bodies
