@@ -38,7 +38,10 @@ def sweep(scenario, vary, *, client=None, **kw):
     """Run ``scenario`` for every combination of the ``vary`` values ({dotted key: SPEC or list}) on a local
     process pool, or on the Dask cluster of ``client`` (a ``distributed.Client``); returns the xarray Dataset
     (``max_abs``, ``status``, ``message``, one dimension per key) also written to ``<out>/sweep.h5``. Keywords:
-    ``out``, ``workers``, ``scheduler``, ``zip``, ``keep``, ``overrides`` (see ``flexmb.sweeps.sweep``)."""
+    ``out``, ``workers``, ``scheduler``, ``zip``, ``keep``, ``retries``, ``overrides`` (as for ``load``: a dict
+    ``{dotted.key: value}`` or a list of ``"KEY=VALUE"``) (see ``flexmb.sweeps.sweep``). Run again with the
+    same arguments, it resumes: only cases that finished, with every file they read unchanged, are read back.
+    Ctrl-C, SIGTERM or SIGHUP raise ``flexmb.sweeps.SweepInterrupted`` (a ``KeyboardInterrupt``)."""
     from .sweeps import sweep as _sweep
     return _sweep(scenario, vary, client=client, **kw)
 

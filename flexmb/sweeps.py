@@ -405,9 +405,11 @@ def run_case(scenario_path: str, overrides, case_dir: str, keep: str = "all") ->
             _record(case_dir, outcome(130, message, _max_abs(res), fp=fp, done=False))
             raise _Recorded
         max_abs = _max_abs(res)
-        if keep == "none":
+        if keep == "none":                  # summary.json only; no other run's histories left beside it
             case_dir.mkdir(parents=True, exist_ok=True)
             _write_json(res.summary(), case_dir / "summary.json")
+            for stale in ("results.h5", PARTIAL_RESULTS, "summary.partial.json"):
+                (case_dir / stale).unlink(missing_ok=True)
         else:
             write_run(_kept(res, keep), case_dir, plots=False, animation=False)
         return _record(case_dir, outcome(0, "; ".join(res.warnings), max_abs, fp=fp))

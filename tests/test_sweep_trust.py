@@ -42,6 +42,7 @@ SHORT = ["solver.t_end=0.004 s", "solver.output_step=2e-4 s"]
 # dop853 on the seed shaft integrates ~0.035 s of simulated time per wall second here: 20 s of simulated time
 # keeps every case running for minutes, far longer than the few seconds before the signal
 LONG = ["solver.method=dop853", "solver.t_end=20 s"]
+GRACE_S = getattr(sweeps, "GRACE_S", 10.0)   # how long the workers get to record a stop (flexmb 0.6.0 had none)
 
 
 def _sets(overrides):
@@ -102,7 +103,7 @@ def test_a_stop_signal_to_the_process_group_records_running_cases_interrupted(tm
         time.sleep(3.0)                  # into the integration (preflight takes ~0.3 s alone, more on a busy machine)
         t_signal = time.monotonic()
         os.killpg(proc.pid, sig)
-        stdout, stderr = proc.communicate(timeout=sweeps.GRACE_S + 20)
+        stdout, stderr = proc.communicate(timeout=GRACE_S + 20)
         stopped_in = time.monotonic() - t_signal
     finally:
         if proc.poll() is None:
@@ -114,7 +115,7 @@ def test_a_stop_signal_to_the_process_group_records_running_cases_interrupted(tm
     assert re.match(rf"flexmb sweep: interrupted \({signal.Signals(sig).name}\): 0 of 3 cases finished and kept in "
                     rf".*; {workers} running case\(s\) recorded interrupted \(not finished\); sweep.h5 not written; "
                     r"run the same sweep again to resume$", lines[0]), lines[0]
-    assert stopped_in < sweeps.GRACE_S, stopped_in     # the workers stopped when asked, not by the kill
+    assert stopped_in < GRACE_S, stopped_in     # the workers stopped when asked, not by the kill
     assert not (out / "sweep.h5").exists()
     running = sorted(d for d in out.glob("runs/case*") if (d / "outcome.json").exists())
     assert len(running) == workers                     # the cases that ran; nothing started after the signal
@@ -404,11 +405,10 @@ def _readme_calls() -> list[str]:
     return [" ".join(c.split()) for c in calls]
 
 
-@pytest.mark.slow
 def test_the_readmes_documented_call_runs_as_written(tmp_path, monkeypatch):
     """Each ``ds = flexmb.sweep(...)`` of the README, evaluated as written from a directory holding the
     repository's scenarios and models: every case complete, one dimension per varied key. (16 cases of 0.5 s
-    simulated each: ~20 s on two cores, hence slow.)"""
+    simulated each, propagated exactly: ~7 s on the two-process pool here.)"""
     for name in ("scenarios", "models"):
         (tmp_path / name).symlink_to(REPO / name)
     monkeypatch.chdir(tmp_path)
