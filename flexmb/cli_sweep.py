@@ -5,7 +5,7 @@ Exit codes (``EXIT_CODES``): 0 every case complete; 3 the sweep ran to its end b
 (bad combination, simulation failed, unexpected error, or lost with its worker process after the retries):
 sweep.h5 records which; 2 bad input before any case ran; 130 stopped by SIGINT (Ctrl-C), SIGTERM or SIGHUP
 (the running cases recorded interrupted, not finished; no sweep.h5); 1 the sweep could not go on (the Dask
-scheduler went away; no sweep.h5) or an internal error. Each stop prints one line saying how to resume (run
+scheduler went away, or the local pool's workers die as they start; no sweep.h5) or an internal error. Each stop prints one line saying how to resume (run
 the same command again: finished cases are read back).
 """
 from __future__ import annotations
@@ -19,7 +19,8 @@ from pathlib import Path
 EXIT_CODES = ("exit codes: 0 every case complete; 3 the sweep ran to its end but some case did not complete "
               "(failed, or lost with its worker process after the retries; sweep.h5 says which); 2 bad input, "
               "nothing run; 130 stopped by Ctrl-C, SIGTERM or SIGHUP (running cases recorded interrupted, not "
-              "finished); 1 the Dask scheduler went away, or an internal error. Run the same command again to "
+              "finished); 1 the sweep could not go on (the Dask scheduler went away, the pool's workers die as they start) "
+              "or an internal error. Run the same command again to "
               "resume: only finished cases whose files (scenario, models, meshes) and overrides are unchanged "
               "are read back.")
 
@@ -123,7 +124,8 @@ def _quiet_dask(scenario, overrides, scheduler):
 def run(args, isatty) -> int:
     """Run the verb (bad input propagates to the CLI's exit-code mapping; the rest: ``EXIT_CODES``)."""
     from .errors import ScenarioError
-    from .sweeps import DATASET, SchedulerLost, SweepInterrupted, parse_vary, resumed_count, stop_on_signals, sweep
+    from .sweeps import (DATASET, PoolFailed, SchedulerLost, SweepInterrupted, parse_vary, resumed_count,
+                         stop_on_signals, sweep)
     vary = {}
     for text in args.vary:
         try:
@@ -151,7 +153,7 @@ def run(args, isatty) -> int:
             print(f"flexmb sweep: interrupted ({stop.signal or 'Ctrl-C'}); the finished cases are kept in "
                   f"{where}/runs; run the same command again to resume", file=sys.stderr)
             return 130
-        except SchedulerLost as exc:
+        except (SchedulerLost, PoolFailed) as exc:
             bar.clear()
             print(f"flexmb sweep: {exc}", file=sys.stderr)
             return 1

@@ -466,6 +466,7 @@ def check_keep(keep: str) -> str:
 SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
 RETRIES = 2           # a case whose worker process dies runs again at most this many times, then it is lost
 GRACE_S = 10.0        # after a stop signal, how long the workers get to record their cases interrupted
+START_FAILURES = 3    # worker processes dying as they start (per worker once one started): the pool gives up
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -550,7 +551,8 @@ def _worker_main(conn) -> None:
     """A pool worker: run ``(function, args)`` jobs from ``conn`` until it closes or sends None. A stop signal
     (SIGINT, SIGTERM, SIGHUP, unless ignored when the worker started; SIGUSR1: the parent's stop request)
     interrupts the running case once and is ignored between cases: the parent decides when the pool stops.
-    Replies ``('done', outcome)``, ``('interrupted', None)`` or ``('error', text)``."""
+    Sends ``('ready', pid)`` once started, then replies ``('done', outcome)``, ``('interrupted', None)`` or
+    ``('error', text)`` to each job."""
     armed = [False]
 
     def stop(signum, frame):
@@ -562,6 +564,10 @@ def _worker_main(conn) -> None:
             signal.signal(s, stop)
     if hasattr(signal, "SIGUSR1"):
         signal.signal(signal.SIGUSR1, stop)
+    try:
+        conn.send(("ready", os.getpid()))
+    except (OSError, ValueError):
+        return
     while True:
         try:
             job = conn.recv()
@@ -595,15 +601,21 @@ class _Worker:
         self.proc.start()
         child.close()
         self.case = None
+        self.ready = False                 # it said it started (a death before that is no case's fault)
 
     def receive(self):
-        """The worker's reply, or None if it died without one."""
+        """The worker's reply to its job; ``"pending"`` while it has none yet and lives; None if it died
+        without one."""
         try:
-            if self.conn.poll(0):
-                return self.conn.recv()
+            while self.conn.poll(0):
+                msg = self.conn.recv()
+                if msg[0] == "ready":
+                    self.ready = True
+                    continue
+                return msg
         except (EOFError, OSError):
-            pass
-        return None
+            return None
+        return "pending" if self.proc.is_alive() else None
 
     def died_how(self) -> str:
         self.proc.join(1.0)
@@ -655,6 +667,8 @@ def _run_pool(fn, jobs: dict, n: int, done, *, retries: int = RETRIES) -> None:
     deaths: Counter = Counter()
     workers: list[_Worker] = []
     stopped: list = []                                # cases their workers reported interrupted
+    failed_starts: list = []                          # how the workers that died starting died
+    started = [False]                                 # whether any worker of this pool started
 
     def start(w, i) -> bool:
         try:
@@ -691,11 +705,20 @@ def _run_pool(fn, jobs: dict, n: int, done, *, retries: int = RETRIES) -> None:
                 if w.conn not in ready and w.proc.sentinel not in ready:
                     continue
                 reply, i = w.receive(), w.case
+                started[0] = started[0] or w.ready
+                if reply == "pending":
+                    continue
                 if reply is None:                     # the worker died with the case
                     w.case = None
                     how = w.died_how()
                     workers.remove(w)
                     w.close(kill=True)
+                    if not w.ready:                   # it died starting: the pool's failure, not the case's
+                        pending.appendleft(i)
+                        failed_starts.append(how)
+                        if len(failed_starts) >= START_FAILURES * (n if started[0] else 1):
+                            raise PoolFailed(failed_starts)
+                        continue
                     deaths[i] += 1
                     if deaths[i] <= retries:
                         pending.appendleft(i)
@@ -714,6 +737,18 @@ def _run_pool(fn, jobs: dict, n: int, done, *, retries: int = RETRIES) -> None:
     finally:
         for w in workers:
             w.close(kill=w.case is not None)
+
+
+class PoolFailed(FlexmbError):
+    """The local pool's worker processes die as they start (``START_FAILURES`` times with none started, or that
+    many per worker): no case can run there. ``how``: how each died."""
+
+    def __init__(self, how):
+        self.how = list(how)
+        super().__init__(
+            f"the local pool's worker processes die as they start ({len(self.how)} times, last: {self.how[-1]}); "
+            "nothing was run there. In a script, start the sweep under `if __name__ == '__main__':` (the workers "
+            "import the main module); or run the cases in this process (workers=1, --workers 1)")
 
 
 class _Stopped(Exception):
@@ -743,6 +778,8 @@ def _stop_workers(workers, done) -> list:
                              timeout=max(0.0, deadline - time.monotonic())))
             for w in [w for w in busy if w.conn in ready or w.proc.sentinel in ready]:
                 reply = w.receive()
+                if reply == "pending":
+                    continue
                 if reply is not None and reply[0] == "done":
                     done(w.case, reply[1])
                     running.remove(w.case)
@@ -795,6 +832,8 @@ def execute(scenario_path, cases: list[Case], out_dir: Path, *, keep="all", work
         the local pool; on Dask they are cancelled.
     SchedulerLost
         The Dask scheduler went away.
+    PoolFailed
+        The local pool's worker processes die as they start.
     """
     scenario_path = os.fspath(scenario_path)
     runs = Path(out_dir) / "runs"
@@ -1051,6 +1090,8 @@ def sweep(scenario, vary, *, client=None, scheduler=None, workers=None, out=None
         Ctrl-C, SIGTERM or SIGHUP (a ``KeyboardInterrupt``): finished cases stay, no sweep.h5 is written.
     SchedulerLost
         The Dask scheduler went away during the sweep.
+    PoolFailed
+        The local pool's worker processes die as they start (a script without its ``__main__`` guard).
     """
     from ._version import __version__
     path, pairs, base = _base(scenario, overrides)

@@ -287,6 +287,25 @@ def test_a_killed_worker_costs_only_its_own_case(tmp_path, dying_workers, monkey
     assert _outcome(out / "runs" / "case0002") is None or _outcome(out / "runs" / "case0002")["finished"] is False
 
 
+def _dies_on_start(conn):
+    os._exit(5)
+
+
+def test_workers_that_die_as_they_start_stop_the_sweep_with_one_line(tmp_path, monkeypatch, capsys):
+    """Worker processes that die before they start (as a script's without its ``__main__`` guard do): no case
+    is charged or recorded lost; after START_FAILURES deaths the sweep stops, exit 1 and one line naming the
+    cause and the way out; nothing is recorded in the case directories."""
+    monkeypatch.setattr(sweeps, "_worker_main", _dies_on_start)
+    out = tmp_path / "s"
+    code = cli.main(["sweep", SHAFT, "--vary", "drivers.spin.speed=1000, 2000, 3000 rpm", "--out", str(out),
+                     "--workers", "2", "--quiet", "--no-plots"] + _sets(SHORT))
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and len(err) == 1, err
+    assert err[0].startswith(f"flexmb sweep: the local pool's worker processes die as they start "
+                             f"({sweeps.START_FAILURES} times, last: exited with code 5)"), err[0]
+    assert "__main__" in err[0] and not list(out.glob("runs/*/outcome.json"))
+
+
 def test_cli_exit_3_when_a_case_fails(tmp_path, capsys):
     """A case whose simulation fails (non-finite state at 1e7 rpm) is recorded, the others complete, the CLI
     exits 3 with one line on stderr."""
