@@ -904,7 +904,8 @@ def _execute_dask(client, fn, cases, args, todo, record, outcomes, out_dir, runn
                 if gone is not None:
                     raise SchedulerLost(address, sum(1 for o in outcomes if o and o.get("finished")),
                                         len(cases), out_dir, gone) from None
-                outcome = _error(f"the case's worker failed: {type(exc).__name__}: {' '.join(str(exc).split())}")
+                outcome = _error(f"lost: the cluster lost it ({type(exc).__name__}: {' '.join(str(exc).split())}); "
+                                 "not finished: the next run of the sweep runs it again")
                 outcome["lost"] = True
             record(i, outcome)
     except KeyboardInterrupt:
