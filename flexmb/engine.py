@@ -7,11 +7,10 @@ import time
 import numpy as np
 
 from .describe import drawings, small_deflection_warnings
-from .dynamics import kinematics, make_data, marker_kin
+from .dynamics import make_data
 from .errors import ModelError, SimulationFailed
-from .initial import make_consistent, raw_initial_state
 from .measure import measure
-from .model import bind_constraints, build_model
+from .prepare import prepare  # noqa: F401 - the one prepare step (``flexmb.prepare``), also flexmb.engine.prepare
 from .results import Anchor, BodyResult, ConstraintResult, ForceResult, JointResult, PointResult, Results
 from .scenario.spec import Scenario
 from .solve.integrate import integrate
@@ -25,25 +24,6 @@ def output_times(t_end: float, step: float) -> np.ndarray:
     if t_end - t[-1] > 1e-12 * max(1.0, t_end):
         t = np.append(t, t_end)
     return t
-
-
-def prepare(scenario: Scenario):
-    """(model, consistent initial state, Consistency) of a scenario: the model is built, its constraints
-    take their equations from the initial configuration and the initial state is made consistent."""
-    model = build_model(scenario)
-    data = make_data(model)
-    y = raw_initial_state(model)
-    if model.constraints:
-        kinematics(model, data, 0.0, y)
-        states = {k: marker_kin(model, data, k, jacobian=False) for c in model.constraints for k in (c.m1, c.m2)}
-        model = bind_constraints(model, states)
-        data = make_data(model)
-    y, rep = make_consistent(model, data, y)
-    if model.elements:
-        kinematics(model, data, 0.0, y)
-        for e in model.elements:
-            e.obj.bind([marker_kin(model, data, m, jacobian=False).state() for m in e.markers])
-    return model, y, rep
 
 
 def collect(model, t: np.ndarray, Y: np.ndarray, *, energy: bool = True):
@@ -118,7 +98,7 @@ def check_mass_matrix(model, y0) -> None:
     """Refuse a model whose mass matrix is singular at the start (``ModelError``): elastic coordinates that
     repeat a motion of a body's free frame (a finite-element body's rigid motions, kept because no support
     holds them, on a body whose frame is itself free to move that way)."""
-    from .dynamics import accelerations, make_data
+    from .dynamics import accelerations
     data = make_data(model)
     try:
         accelerations(model, data, 0.0, y0)

@@ -43,3 +43,9 @@ class SimulationFailed(SolverError):
 class ModelBreakdown(RuntimeError):
     """The model stops being valid during a run (e.g. a mass matrix that is no longer positive
     definite); the integration ends as failed with this message."""
+
+
+class ModelNotPrepared(RuntimeError):
+    """A flexmb bug, not bad input: a model part used before ``flexmb.prepare.prepare`` bound it (a force
+    element's default free length, a constraint's equations, taken from the initial configuration), or
+    bound or changed after the model was frozen."""

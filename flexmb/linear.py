@@ -32,7 +32,7 @@ from .bodies.ffr import LinearFormBody
 from .drivers.base import TWO_PI
 from .dynamics import make_data
 from .errors import ModelError
-from .model import build_model
+from .prepare import prepare
 from .scenario.spec import FRAMES, JointType, Scenario
 
 
@@ -94,7 +94,7 @@ class Linearizer:
     """Steady-spin linearisation of a scenario (model part: the System and the frozen drivers)."""
 
     def __init__(self, scenario: Scenario, *, joint: str | None = None):
-        self.model = model = build_model(scenario)
+        self.model = model = prepare(scenario)[0]  # the model every verb uses: bound (free lengths) and frozen
         self.data = make_data(model)
         free = [n for n, j in model.joints.items() if j.free]
         if free or not model.fast_prescribed:

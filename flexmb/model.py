@@ -28,7 +28,7 @@ from .bodies import build_body
 from .constraints import CONSTRAINTS
 from .drivers import make_driver
 from .elements import FORCES
-from .errors import ModelError
+from .errors import ModelError, ModelNotPrepared
 from .kinematics.pinmodel import MarkerIndex, Skeleton
 from .scenario.spec import BodyKind, BodySpec, JointSpec, JointType, Scenario
 
@@ -130,6 +130,7 @@ class Model:
     n_constraints: int
     fast_prescribed: bool                             # every body's reference motion is prescribed
     q_template: np.ndarray = field(repr=False, default=None)
+    bound: bool = False                               # prepared: bound to its initial state and frozen (``freeze``)
 
     @property
     def nu(self) -> int:
@@ -185,7 +186,7 @@ def build_model(scenario: Scenario) -> Model:
     body_index = {name: i for i, name in enumerate(scenario.bodies)}
 
     def marker(body: str, at) -> int:
-        at = np.asarray(at, float)
+        at = np.array(at, float)                     # its own copy (frozen with the model)
         key = (body, tuple(float(x) for x in at))
         if key in marker_of:
             return marker_of[key]
@@ -304,7 +305,7 @@ def build_model(scenario: Scenario) -> Model:
         scenario=scenario, skeleton=skel,
         bodies=tuple(bodies), markers=tuple(markers), joints=joints, drivers=drivers,
         elements=tuple(elements), constraints=tuple(constraints), points=points,
-        gravity=None if scenario.gravity is None else np.asarray(scenario.gravity, float),
+        gravity=None if scenario.gravity is None else np.array(scenario.gravity, float),
         n_f=n_f, nq_u=nq_u, nv_u=nv_u, u_q=np.array(u_q, int), u_v=np.array(u_v, int), T=T,
         virt_q=np.array(virt_q, int), virt_P=virt_P, free_joints=free_joints, free_flyers=free_flyers,
         n_constraints=0,
@@ -314,8 +315,12 @@ def build_model(scenario: Scenario) -> Model:
 
 def bind_constraints(model: Model, states) -> Model:
     """The model with each constraint's equations taken from the initial marker axes (``states``:
-    marker index -> object with A) and its rows numbered (``n_constraints`` set)."""
+    marker index -> object with A) and its rows numbered (``n_constraints`` set). Not on a frozen model
+    (``ModelNotPrepared``)."""
     import dataclasses
+    if model.bound:
+        raise ModelNotPrepared("bind_constraints: the model is prepared and frozen; its constraints were bound "
+                               "from its initial configuration already")
     out, row = [], 0
     for c in model.constraints:
         c.obj.bind(states[c.m1].A, states[c.m2].A)
@@ -323,3 +328,42 @@ def bind_constraints(model: Model, states) -> Model:
         out.append(Constraint(c.obj, c.m1, c.m2, slice(row, row + m)))
         row += m
     return dataclasses.replace(model, constraints=tuple(out), n_constraints=row)
+
+
+class FrozenDict(dict):
+    """A dict that refuses changes (``ModelNotPrepared``): the name-keyed tables of a frozen ``Model``."""
+
+    def _refuse(self, *args, **kwargs):
+        raise ModelNotPrepared("the model is prepared and frozen: its tables cannot change")
+
+    __setitem__ = __delitem__ = clear = pop = popitem = setdefault = update = _refuse
+    __ior__ = _refuse
+
+    def __reduce__(self):
+        return FrozenDict, (dict(self),)
+
+
+def _read_only(a):
+    if isinstance(a, np.ndarray):
+        a.setflags(write=False)
+    return a
+
+
+def freeze(model: Model) -> Model:
+    """The model, prepared: ``bound`` set, its arrays (and its markers') read-only, its name-keyed tables
+    ``FrozenDict``s. Every force element and constraint must have been bound (``flexmb.prepare.prepare`` does
+    it, from the consistent initial state); attributes of the frozen dataclasses cannot be re-assigned, and
+    binding again raises (``ModelNotPrepared``)."""
+    import dataclasses
+    if model.bound:
+        raise ModelNotPrepared("freeze: the model is frozen already")
+    loose = [f"forces.{e.obj.name}" for e in model.elements if not e.obj.bound]
+    loose += [f"constraints.{c.obj.name}" for c in model.constraints if not c.obj.bound]
+    if loose:
+        raise ModelNotPrepared(f"freeze: {', '.join(loose)} not bound to the initial configuration")
+    for mk in model.markers:
+        for a in (mk.point, mk.S, mk.Psi):
+            _read_only(a)
+    for name in ("gravity", "u_q", "u_v", "T", "virt_q", "virt_P", "q_template"):
+        _read_only(getattr(model, name))
+    return dataclasses.replace(model, joints=FrozenDict(model.joints), points=FrozenDict(model.points), bound=True)

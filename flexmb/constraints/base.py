@@ -53,6 +53,7 @@ class Closure:
         self.source = source
         self.equations: tuple[Equation, ...] = ()
         self._plain: tuple = ()           # the equations as (kind, a, b) with float tuples (``bind``)
+        self.bound = False                # ``bind`` has run
 
     @classmethod
     def check(cls, axis, planar) -> str | None:
@@ -63,7 +64,13 @@ class Closure:
         """Build the equations from the points' axes in the initial configuration: a vector fixed in
         point 2 that must stay aligned with one of point 1 is taken where point 1's is at t = 0, so the
         constraint keeps the relative orientation the two points have at the start (except what it
-        leaves free)."""
+        leaves free). Once only (``flexmb.prepare.prepare`` binds every constraint of a model): a second call
+        raises ``ModelNotPrepared``, as does ``evaluate`` before the first."""
+        from ..errors import ModelNotPrepared
+        if self.bound:
+            raise ModelNotPrepared(f"constraints.{self.name}: bound a second time; a prepared model is frozen "
+                                   "(its constraints take their equations from the initial configuration once)")
+        self.bound = True
         self.equations = tuple(self.build(lambda u: A2.T @ (A1 @ u)))
         self._plain = tuple((e.kind, tuple(map(float, e.a)), None if e.b is None else tuple(map(float, e.b)))
                             for e in self.equations)
@@ -76,6 +83,11 @@ class Closure:
         """Residuals g (m,), rows g1, g2 (m, 6) and drifts ζ (m,) for the point states s1, s2
         (objects with p, A, v, w, a, alpha in world axes). Plain float arithmetic: a constraint has at
         most 6 equations of 3-vectors, where numpy's per-call overhead would dominate."""
+        if not self.bound:
+            from ..errors import ModelNotPrepared
+            raise ModelNotPrepared(f"constraints.{self.name}: used before its model was prepared (its equations "
+                                   "come from the initial configuration: build models with flexmb.prepare.prepare, "
+                                   "not build_model alone)")
         g, G1, G2, zeta = [], [], [], []
         p1, p2 = s1.p.tolist(), s2.p.tolist()
         d = (p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2])

@@ -64,8 +64,28 @@ class ForceElement:
     def joint(self) -> str | None:
         return self.params.get(self.JOINT) if self.JOINT else None
 
+    bound: bool = False
+    """Whether ``bind`` has run (``flexmb.prepare.prepare`` binds every element of a model, once)."""
+
     def bind(self, X0: list[MarkerState]) -> None:
-        """Called once with the initial (consistent) point states (e.g. a default free length)."""
+        """Called once, by ``flexmb.prepare.prepare``, with the initial (consistent) point states (e.g. a default
+        free length: ``_bind``). A second call raises ``ModelNotPrepared`` (the model is frozen then)."""
+        if self.bound:
+            from ..errors import ModelNotPrepared
+            raise ModelNotPrepared(f"forces.{self.name} ({self.type_name}): bound a second time; a prepared "
+                                   "model is frozen (its elements take their initial state once)")
+        self._bind(X0)
+        self.bound = True
+
+    def _bind(self, X0: list[MarkerState]) -> None:
+        """What ``bind`` takes from the initial point states (nothing by default)."""
+
+    def _unbound(self, what: str):
+        """``ModelNotPrepared`` for an element used before ``bind`` gave it ``what``."""
+        from ..errors import ModelNotPrepared
+        return ModelNotPrepared(f"forces.{self.name} ({self.type_name}): used before its model was prepared "
+                                f"({what} comes from the initial configuration: build models with "
+                                "flexmb.prepare.prepare, not build_model alone)")
 
     def wrenches(self, t: float, X: list[MarkerState]) -> list[tuple[np.ndarray, np.ndarray]]:
         return [(ZERO3, ZERO3) for _ in X]

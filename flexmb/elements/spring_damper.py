@@ -30,11 +30,18 @@ class SpringDamper(ForceElement):
         self.k = float(self.params["stiffness"])
         self.c = float(self.params.get("damping") or 0.0)
         fl = self.params.get("free_length")
-        self.l0 = None if fl is None else float(fl)
+        self._l0 = None if fl is None else float(fl)
 
-    def bind(self, X0):
-        if self.l0 is None:
-            self.l0 = float(np.linalg.norm(X0[1].p - X0[0].p))
+    @property
+    def l0(self) -> float:
+        """The free length ℓ0 (m): ``free_length``, or the initial distance of the points once bound."""
+        if self._l0 is None:
+            raise self._unbound("its default free length")
+        return self._l0
+
+    def _bind(self, X0):
+        if self._l0 is None:
+            self._l0 = float(np.linalg.norm(X0[1].p - X0[0].p))
 
     def _geometry(self, X):
         d = X[1].p - X[0].p
