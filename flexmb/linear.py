@@ -74,6 +74,7 @@ class Campbell:
     planes: np.ndarray | None = None      # (n_s, m) 'in-plane' | 'out-of-plane' | '' (transverse spin)
     transverse: bool = False              # the spin axis is across a body's x axis: a fan plot
     notes: list = field(default_factory=list)
+    axisymmetry_departure: float | None = None   # the rotor's (``Linearizer.departure``), None if not a rotor
 
     def to_json(self) -> dict:
         cols = {"frequencies_rad_s": self.frequencies, "growth_rates_1_s": self.growth_rates,
@@ -86,7 +87,7 @@ class Campbell:
             conv = float if X.dtype.kind == "f" else str
             out[key] = [[conv(x) for x in row[k]] for row, k in zip(X, ok)]
         out.update({"critical_speeds_rad_s": [float(c) for c in self.critical_speeds], "joint": self.joint,
-                    "notes": list(self.notes)})
+                    "notes": list(self.notes), "axisymmetry_departure": self.axisymmetry_departure})
         return out
 
 
@@ -208,6 +209,11 @@ class Linearizer:
     """Largest relative departure of a spinning rotor's matrices from axisymmetry that is taken as its
     unbalance (and averaged out of the matrices, the forcing kept); beyond it the rotor is not axisymmetric."""
 
+    AXISYMMETRY_ROUNDOFF = 1e-13
+    """A departure at or below this (relative) is the round-off of assembling an axisymmetric rotor's matrices
+    (at most 2e-16 on the shipped rotors): the matrices are used as they are. Above it, up to
+    ``UNBALANCE_LIMIT``, they are averaged over the turn and the departure is reported in ``notes``."""
+
     def _turn_average(self, X: np.ndarray) -> np.ndarray:
         """The axisymmetric part of X: its average over the four quarter turns about the spin axis (each y/z
         pair turned, the other coordinates left)."""
@@ -218,23 +224,35 @@ class Linearizer:
             out += Rk @ X @ Rk.T
         return 0.25 * out
 
+    def departure(self, X: np.ndarray) -> float:
+        """The relative departure of X from axisymmetry about the spin axis: max |X − (its turn average)| /
+        max |X| (0 for X = 0). The one measure behind averaging (``_balanced``) and refusing (``_axisymmetry``)."""
+        scale = float(np.abs(X).max(initial=0.0))
+        return float(np.abs(X - self._turn_average(X)).max()) / scale if scale > 0 else 0.0
+
     def _balanced(self) -> bool:
-        """Whether to average the bodies' matrices over the turn: a rotor spinning about its x axis whose y/z
-        pairs are axisymmetric but for a small departure (below ``UNBALANCE_LIMIT``, relative): an unbalance,
-        which classical rotordynamics keeps as forcing only. Says so in ``notes``."""
+        """Whether to average the bodies' matrices over the turn, by their departure from axisymmetry
+        (``departure`` of M, C and K at rest and at 100 rad/s, the largest; kept as ``axisymmetry_departure`` and
+        the matrix it is in as ``_departure_in``): a rotor spinning about its x axis whose y/z pairs are
+        axisymmetric but for a departure up to ``UNBALANCE_LIMIT`` has an unbalance, which classical rotordynamics
+        keeps as forcing only. Averaged (and said so in ``notes``, with the departure) above
+        ``AXISYMMETRY_ROUNDOFF``; beyond ``UNBALANCE_LIMIT`` the rotor is not axisymmetric (``_axisymmetry`` says
+        so, naming the departure)."""
+        self.axisymmetry_departure, self._departure_in = None, ""
         pairs = self._yz_pairs()
         if self._iv is None or self.transverse or not len(pairs) or set(self._bending()) - {int(i) for i in pairs.ravel()}:
             return False
-        worst = 0.0
+        worst, where = 0.0, "mass"
         for w in (0.0, 100.0):
             M, C, K, _ = self._assemble(self.coefficients(w))
-            for X in (M, C, K):
-                scale = np.abs(X).max()
-                if scale > 0:
-                    worst = max(worst, np.abs(X - self._turn_average(X)).max() / scale)
-        if 1e-9 < worst <= self.UNBALANCE_LIMIT:
-            self.notes.add(f"the rotor is not quite axisymmetric (its matrices depart by {worst:.2g}, relative: an "
-                           "unbalance): its modes are those of the balanced rotor, the unbalance is kept as forcing")
+            for name, X in (("mass", M), ("damping", C), ("stiffness", K)):
+                d = self.departure(X)
+                if d > worst:
+                    worst, where = d, name
+        self.axisymmetry_departure, self._departure_in = worst, where
+        if self.AXISYMMETRY_ROUNDOFF < worst <= self.UNBALANCE_LIMIT:
+            self.notes.add(f"the rotor is not quite axisymmetric (its {where} matrix departs by {worst:.2g}, relative: "
+                           "an unbalance): its modes are those of the balanced rotor, the unbalance is kept as forcing")
             return True
         return False
 
@@ -331,28 +349,27 @@ class Linearizer:
         skel.kinematics(pd, self._q.copy(), v, np.zeros(skel.nv))
         return [b for b in self.flex if np.linalg.norm(skel.frame_motion(pd, b.frame)[0][3:]) > 1e-9]
 
-    def _axisymmetry(self, speeds=(0.0,), *, elements: bool = True) -> str:
-        """'' if the linearised rotor is axisymmetric about its spin axis at these speeds: every bending
-        coordinate paired (y, z), M, C and K commuting with the 90° turn (X_zz = X_yy, X_zy = −X_yz, and no
-        coupling of the pairs with the unpaired coordinates, which the turn leaves alone); else what fails."""
+    def _axisymmetry(self, *, elements: bool = True) -> str:
+        """'' if the linearised rotor is axisymmetric about its spin axis: every bending coordinate paired (y, z),
+        the bodies' M, C and K within ``UNBALANCE_LIMIT`` of commuting with the 90° turn (X_zz = X_yy, X_zy = −X_yz,
+        no coupling of the pairs with the unpaired coordinates, which the turn leaves alone; ``_balanced`` averages
+        a smaller departure away) and, with ``elements``, the force elements axisymmetric too (``anisotropic``
+        empty); else what fails, in one line."""
         pairs = self._yz_pairs()
         paired = {int(i) for i in pairs.ravel()}
         for i in sorted(self._bending() - paired):
             return ("the inertial frame needs an axisymmetric rotor: bending in both y and z "
                     f"(coordinate {self.names[i]!r} has no partner)")
-        iy, iz = pairs[:, 0], pairs[:, 1]
-        yz = np.r_[iy, iz]
-        other = np.array(sorted(set(range(self.n)) - paired), int)
-        for w in speeds:
-            lm = self.linear_model(w) if elements else self.rotor_model(w)
-            for name, X in (("mass", lm.M), ("stiffness", lm.K), ("damping", lm.C)):
-                tol = 1e-9 * (np.abs(X).max() or 1.0)
-                if (np.abs(X[np.ix_(iz, iz)] - X[np.ix_(iy, iy)]).max(initial=0.0) > tol
-                        or np.abs(X[np.ix_(iz, iy)] + X[np.ix_(iy, iz)]).max(initial=0.0) > tol
-                        or np.abs(X[np.ix_(other, yz)]).max(initial=0.0) > tol
-                        or np.abs(X[np.ix_(yz, other)]).max(initial=0.0) > tol):
-                    return (f"the inertial frame needs an axisymmetric rotor; the {name} matrix is not "
-                            "invariant under a 90 degree turn about the spin axis")
+        if not len(pairs):
+            return ""                          # nothing bends: the turn leaves every coordinate alone
+        d = self.axisymmetry_departure
+        if d is None or d > self.UNBALANCE_LIMIT:
+            found = (" from it" if d is None else f" by {d:.2g} (relative), more than the {self.UNBALANCE_LIMIT:g} "
+                     "taken as an unbalance")
+            return (f"the inertial frame needs an axisymmetric rotor; the {self._departure_in or 'mass'} matrix is not "
+                    f"invariant under a 90 degree turn about the spin axis: it departs{found}")
+        if elements and self.anisotropic:
+            return self.anisotropic
         return ""
 
     def check_axisymmetric(self) -> None:
@@ -472,7 +489,7 @@ class Linearizer:
         a test speed (``_axisymmetry``), else None. Then ζ = q_y + i q_z obeys M_c ζ̈ + C_c ζ̇ + K_c ζ = 0 with
         X_c = X_yy − i X_yz."""
         pairs = self._yz_pairs()
-        if self._iv is None or self.transverse or not len(pairs) or self._axisymmetry((0.0, 100.0)):
+        if self._iv is None or self.transverse or not len(pairs) or self._axisymmetry():
             return None
         iy, iz = pairs[:, 0], pairs[:, 1]
         other = np.array(sorted(set(range(self.n)) - {int(i) for i in pairs.ravel()}), int)
@@ -805,7 +822,8 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
 
 def _campbell(lin, frame, speeds, F, G, Wh, kinds, planes, label) -> Campbell:
     camp = Campbell(frame, speeds, F, G, Wh, joint=lin.joint or "", label=label, kinds=kinds, planes=planes,
-                    transverse=lin.transverse, notes=sorted(lin.notes))
+                    transverse=lin.transverse, notes=sorted(lin.notes),
+                    axisymmetry_departure=lin.axisymmetry_departure)
     camp.critical_speeds = critical_speeds(lin, speeds) if lin._yz_pairs().size and not lin.transverse else []
     return camp
 
