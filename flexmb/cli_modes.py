@@ -149,14 +149,31 @@ def format_table(camp, name: str, max_modes: int = 8) -> str:
         lines.append("F/B: forward/backward whirl relative to the spin"
                      + (" (inertial frame)" if camp.frame == "inertial" else " (shaft frame)"))
     lines += [f"note: {n}" for n in camp.notes]
-    if camp.critical_speeds:
-        lines.append("critical speeds (1x line crosses a forward whirl branch): "
-                     + ", ".join(f"{c * 60 / TWO_PI:.1f} rpm ({c:.2f} rad/s)" for c in camp.critical_speeds))
+    lines += format_critical(camp)
     unstable = np.nanmax(camp.growth_rates, axis=1) > 1e-9 * max(1.0, float(np.nanmax(camp.frequencies)))
     if unstable.any():
         lines.append("unstable at: " + ", ".join(f"{w * 60 / TWO_PI:.0f}" for w in camp.speeds[unstable]) + " rpm")
     return "\n".join(lines)
 
+
+
+def format_critical(camp) -> list[str]:
+    """The critical speeds (``Campbell.critical``), one line each: speed, the mode's damping ratio, log decrement
+    and amplification factor there, the whirl's direction and shape, and whether it is too damped to matter."""
+    from .linear import NEARLY_LINEAR, TOO_DAMPED
+    crit = getattr(camp, "critical", None) or []
+    if not crit:
+        return []
+    lines = ["critical speeds (the 1x line crosses a whirl branch the unbalance excites, inertial frame):",
+             f"  {'rpm':>10} {'rad/s':>10} {'damping ratio':>14} {'log dec.':>9} {'AF':>7}  whirl"]
+    for c in crit:
+        af = c.amplification_factor
+        af = f"{af:7.3g}" if np.isfinite(af) else f"{'inf':>7}"
+        lines.append(f"  {c.speed * 60 / TWO_PI:>10.1f} {c.speed:>10.2f} {c.damping_ratio:>14.3g} {c.log_decrement:>9.3g} "
+                     f"{af}  {c.label}")
+    lines.append(f"  AF: amplification factor 1/(2 damping ratio); too damped to matter: damping ratio > {TOO_DAMPED:g} "
+                 f"(AF < 2.5, API 684); nearly linear: whirl ellipse axes ratio < {NEARLY_LINEAR:g}")
+    return lines
 
 
 def _run_vary(args, sc, frame) -> int:

@@ -60,7 +60,8 @@ class Campbell:
     speeds (n_s,) rad/s; frequencies, growth_rates (n_s, m) rad/s and 1/s, NaN-padded where a speed
     has fewer eigenvalues with Im s ≥ 0 (real pairs count twice); whirl (n_s, m): 'forward',
     'backward' or '' (no bending content / not classified); critical_speeds: rad/s where the 1x line
-    crosses a forward-whirl branch (inertial frame).
+    crosses a whirl branch the unbalance can excite (inertial frame; ``find_critical_speeds``), ``critical``
+    the same as ``CriticalSpeed``s (damping ratio, log decrement, whirl ellipse, too damped to matter or not).
     """
     frame: str
     speeds: np.ndarray
@@ -75,6 +76,7 @@ class Campbell:
     transverse: bool = False              # the spin axis is across a body's x axis: a fan plot
     notes: list = field(default_factory=list)
     axisymmetry_departure: float | None = None   # the rotor's (``Linearizer.departure``), None if not a rotor
+    critical: list = field(default_factory=list)  # ``CriticalSpeed`` of each of critical_speeds: damping, whirl
 
     def to_json(self) -> dict:
         cols = {"frequencies_rad_s": self.frequencies, "growth_rates_1_s": self.growth_rates,
@@ -87,7 +89,8 @@ class Campbell:
             conv = float if X.dtype.kind == "f" else str
             out[key] = [[conv(x) for x in row[k]] for row, k in zip(X, ok)]
         out.update({"critical_speeds_rad_s": [float(c) for c in self.critical_speeds], "joint": self.joint,
-                    "notes": list(self.notes), "axisymmetry_departure": self.axisymmetry_departure})
+                    "notes": list(self.notes), "axisymmetry_departure": self.axisymmetry_departure,
+                    "critical_speeds": [c.to_json() for c in self.critical]})
         return out
 
 
@@ -760,6 +763,20 @@ class Linearizer:
         return self._eigen_vectors(("general", float(speed)), self.linear_model, speed, labels)
 
 
+def _speeds(spec) -> np.ndarray:
+    """Speeds (rad/s, 1-D) from what ``modes`` and ``unbalance_response`` take: numbers (rad/s, an array or a list),
+    or a spec string ('0:25000:51 rpm', '0, 2250 rpm') or a list of quantities ([0, '2250 rpm']); bad specs are
+    ``ModelError`` in one line."""
+    from .units import speeds_to_si
+    if isinstance(spec, (str, list, tuple)) and not (isinstance(spec, (list, tuple))
+                                                      and all(isinstance(x, (int, float)) for x in spec)):
+        try:
+            spec = speeds_to_si(list(spec) if isinstance(spec, tuple) else spec)
+        except ValueError as exc:
+            raise ModelError(f"speeds: {exc}") from None
+    return np.atleast_1d(np.asarray(spec, float))
+
+
 def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: str | None = None,
           label: str = "") -> Campbell:
     """Campbell data of a scenario: frequencies (rad/s) and growth rates (1/s) at each speed.
@@ -768,7 +785,6 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
     scenario's ``modes.speeds``. frame: 'body' or 'inertial' (default: the scenario's ``modes.frame``,
     else 'body').
     """
-    from .units import speeds_to_si
     if frame is None:
         frame = scenario.modes.frame if scenario.modes else "body"
     if frame not in FRAMES:
@@ -781,10 +797,7 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
         speeds = np.zeros(1)                            # nothing spins: the frequencies at rest
     elif speeds is None:
         speeds = np.asarray(scenario.modes.speeds, float)
-    elif isinstance(speeds, (str, list, tuple)) and not (isinstance(speeds, (list, tuple))
-                                                          and all(isinstance(x, (int, float)) for x in speeds)):
-        speeds = speeds_to_si(speeds)
-    speeds = np.atleast_1d(np.asarray(speeds, float))
+    speeds = _speeds(speeds)
     if frame == "inertial":
         lin.check_axisymmetric()
     elif lin.anisotropic:
@@ -824,7 +837,10 @@ def _campbell(lin, frame, speeds, F, G, Wh, kinds, planes, label) -> Campbell:
     camp = Campbell(frame, speeds, F, G, Wh, joint=lin.joint or "", label=label, kinds=kinds, planes=planes,
                     transverse=lin.transverse, notes=sorted(lin.notes),
                     axisymmetry_departure=lin.axisymmetry_departure)
-    camp.critical_speeds = critical_speeds(lin, speeds) if lin._yz_pairs().size and not lin.transverse else []
+    if lin._yz_pairs().size and not lin.transverse:
+        camp.critical, notes = find_critical_speeds(lin, speeds)
+        camp.critical_speeds = [c.speed for c in camp.critical]
+        camp.notes = camp.notes + notes
     return camp
 
 
@@ -845,91 +861,364 @@ def _row(lin: Linearizer, w: float, frame: str):
     return f[order], s.real[order], labels, kinds[order], planes[order]
 
 
-def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
-    """Speeds (rad/s) where the 1x line crosses a forward-whirl branch in the inertial frame,
-    by sign changes of (k-th forward frequency − speed) on the grid refined by bisection."""
+# ---------------------------------------------------------------------------------------- critical speeds
+EXCITABLE_FORWARD_PART = 0.01
+"""A 1x crossing is a critical speed when the unbalance can excite the mode: the forward circular part of its
+whirl, R_f / (R_f + R_b), at least this. The unbalance is a forward circular force (it turns with the rotor), which
+a mode takes through its forward part: a backward whirl of an axisymmetric rotor has none (0 to round-off) and is
+never excited; on anisotropic supports every whirl is an ellipse with both parts, a nearly linear one about half
+and half, and 1 % of forward part already gives a visible peak in a lightly damped unbalance response."""
+
+NEARLY_LINEAR = 0.1
+"""A whirl whose ellipse has a minor/major axis ratio below this is nearly linear (a line rather than a turn:
+its direction, forward or backward, is then a small difference of two nearly equal parts)."""
+
+TOO_DAMPED = 0.2
+"""Damping ratio above which a critical speed is too damped to matter: API 684's amplification factor
+AF ≈ 1/(2ζ) below 2.5 (API 617/684 call such a mode critically damped and ask no separation margin from it);
+the response passes such a speed with at most 2.5 times the static deflection of its unbalance."""
+
+MAC_MATCH = 0.8
+"""Smallest modal assurance criterion with which a mode at one speed continues a branch at the next (the modes'
+state vectors [x; λx/|λ|]); below it the speed step is halved (``MAX_HALVING`` times at most)."""
+
+MAX_HALVING = 6
+
+NEAR_STEPS = 3.0
+"""A grid step is followed mode by mode (eigenvectors, MAC) where the count of modes above the 1x line changes or a
+mode is within this many steps of the line at either end: a branch crossing the line changes Im λ − Ω by its slope
+times the step, and whirl branches climb at most about twice as fast as the speed (a disk's forward whirl,
+dω/dΩ → J_p/J_d ≤ 2)."""
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """A critical speed: where the 1x line crosses a whirl branch the unbalance can excite (inertial frame),
+    with the mode's eigenvalue λ = growth_rate + i·speed there.
+
+    speed (rad/s); growth_rate Re λ (1/s); damping_ratio ζ = −Re λ / |λ|; log_decrement δ = −2π Re λ / Im λ;
+    direction 'forward' or 'backward' (the sense of the whirl ellipse: R_f > R_b or not, the forward and backward
+    circular radii of the whirl, summed in quadrature over the mode's y/z pairs); ellipticity the ellipse's
+    minor/major axis ratio |R_f − R_b| / (R_f + R_b) (1 circular, 0 a line); forward_part R_f / (R_f + R_b);
+    nearly_linear ellipticity < ``NEARLY_LINEAR``; too_damped ζ > ``TOO_DAMPED`` (amplification factor below 2.5)."""
+    speed: float
+    growth_rate: float
+    damping_ratio: float
+    log_decrement: float
+    direction: str
+    ellipticity: float
+    forward_part: float
+
+    @property
+    def amplification_factor(self) -> float:
+        """API 684's AF ≈ 1/(2ζ) (inf for an undamped or unstable mode)."""
+        return 1.0 / (2.0 * self.damping_ratio) if self.damping_ratio > 0 else float("inf")
+
+    @property
+    def nearly_linear(self) -> bool:
+        return self.ellipticity < NEARLY_LINEAR
+
+    @property
+    def too_damped(self) -> bool:
+        return self.damping_ratio > TOO_DAMPED
+
+    @property
+    def label(self) -> str:
+        """'forward', 'backward', 'forward, nearly linear', ... and ', too damped to matter'."""
+        return (self.direction + (", nearly linear" if self.nearly_linear else "")
+                + (", too damped to matter" if self.too_damped else ""))
+
+    def to_json(self) -> dict:
+        af = self.amplification_factor
+        return {"speed_rad_s": self.speed, "speed_rpm": self.speed * 60.0 / TWO_PI, "growth_rate_1_s": self.growth_rate,
+                "damping_ratio": self.damping_ratio, "log_decrement": self.log_decrement,
+                "amplification_factor": af if np.isfinite(af) else None, "direction": self.direction,
+                "ellipticity": self.ellipticity, "forward_part": self.forward_part,
+                "nearly_linear": self.nearly_linear, "too_damped": self.too_damped}
+
+
+@dataclass(frozen=True)
+class _Modes:
+    """The whirling modes at one speed (inertial frame): eigenvalues lam (m,), unit state vectors V (k, m) for the
+    MAC, forward and backward whirl radii rf, rb (m,)."""
+    speed: float
+    lam: np.ndarray
+    V: np.ndarray
+    rf: np.ndarray
+    rb: np.ndarray
+
+    @property
+    def g(self) -> np.ndarray:
+        """Im λ − Ω: zero on the 1x line."""
+        return self.lam.imag - self.speed
+
+
+def _unit_states(x: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """[x; (λ/|λ|) x] per column, of unit length: the MAC's vectors (the velocity's phase tells a mode with
+    eigenvalue λ from one with the same shape and another λ, e.g. ±iω of a whirl pair at rest)."""
+    a = np.abs(lam)
+    ph = np.where(a > 0, lam / np.where(a > 0, a, 1.0), 0.0)
+    V = np.concatenate([x, x * ph[None, :]], axis=0)
+    n = np.linalg.norm(V, axis=0)
+    return V / np.where(n > 0, n, 1.0)
+
+
+def _mac(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """|aᴴb|² of the unit columns of A and B."""
+    return np.abs(A.conj().T @ B) ** 2
+
+
+def _sync_modes_complex(lin, speeds) -> list:
+    """``_Modes`` of an axisymmetric rotor from its complex whirl block (``_complex_split``): ζ = q_y + i q_z ∝ e^{st},
+    in the non-rotating frame λ = s + iΩ; a circular whirl, forward (R_b = 0) where Im λ > 0, backward (R_f = 0)
+    where Im λ < 0. Every speed at once where the state matrix is a polynomial in the speed."""
+    speeds = np.asarray(speeds, float)
+    blocks = lin._state_poly
+    if blocks is not None:
+        A0, A1, A2 = blocks[0]
+        v = speeds[:, None, None]
+        s, X = np.linalg.eig(A0[None] + v * (A1[None] + v * A2[None]))
+    else:
+        s, X = [], []
+        for w in speeds:
+            lm = lin.linear_model(float(w))
+            M, C, K = (lin._whirl_block(Y) for Y in (lm.M, lm.C, lm.K))
+            n = len(M)
+            A = np.zeros((2 * n, 2 * n), complex)
+            A[:n, n:] = np.eye(n)
+            A[n:] = -np.linalg.solve(M, np.concatenate([K, C], axis=1))
+            a, b = np.linalg.eig(A)
+            s.append(a)
+            X.append(b)
+        s, X = np.array(s), np.array(X)
+    n = X.shape[-1] // 2
+    out = []
+    for w, sk, Xk in zip(speeds, s, X):
+        lam = sk + 1j * w
+        x = Xk[:n]
+        r = np.linalg.norm(x, axis=0)
+        out.append(_Modes(float(w), lam, _unit_states(x, lam), np.where(lam.imag > 0, r, 0.0),
+                          np.where(lam.imag < 0, r, 0.0)))
+    return out
+
+
+def _sync_modes_fixed(lin, speeds) -> list:
+    """``_Modes`` of the non-rotating-frame model (anisotropic bearings): the oscillating bending modes (Im λ > 0,
+    one of each conjugate pair; real eigenvalues do not whirl) with their whirl ellipses from the y/z pairs of
+    the eigenvector x: per pair R_f = |Y + iZ| / 2 and R_b = |Y − iZ| / 2 (y = Re(Y e^{iωt}), z = Re(Z e^{iωt})),
+    summed in quadrature over the pairs (R_f > R_b exactly where ``_whirl_sense`` says forward: R_f² − R_b² =
+    −Σ Im(conj(Y) Z))."""
+    pairs = lin._yz_pairs()
+    iy, iz = pairs[:, 0], pairs[:, 1]
+    out = []
+    for w in np.asarray(speeds, float):
+        lin.eigen_fixed(float(w))
+        s, X, M, sigma, bending = lin._solved[("fixed", float(w))]
+        keep = (s.imag > 0) & bending
+        lam, x = s[keep], X[:lin.n, keep]
+        Y, Z = x[iy], x[iz]
+        rf = 0.5 * np.linalg.norm(Y + 1j * Z, axis=0)
+        rb = 0.5 * np.linalg.norm(Y - 1j * Z, axis=0)
+        out.append(_Modes(float(w), lam, _unit_states(x, lam), rf, rb))
+    return out
+
+
+def _whirl_eigenvalues(lin, speeds, fixed: bool) -> list:
+    """Per speed the eigenvalues λ (inertial frame) of ``_Modes`` without the eigenvectors: from ``prefetch``'s batch
+    or the cached solutions where there are."""
+    out = []
+    if fixed:
+        for w in speeds:
+            lin.eigen_fixed(float(w))
+            s, _, _, _, bending = lin._solved[("fixed", float(w))]
+            out.append(s[(s.imag > 0) & bending])
+        return out
+    batch = lin._batch
+    missing = [float(w) for w in speeds if batch is None or float(w) not in lin._batch_index]
+    extra = {}
+    if missing:
+        blocks = lin._state_poly
+        if blocks is not None:
+            A0, A1, A2 = blocks[0]
+            v = np.array(missing)[:, None, None]
+            extra = dict(zip(missing, np.linalg.eigvals(A0[None] + v * (A1[None] + v * A2[None]))))
+        else:
+            extra = {m.speed: m.lam - 1j * m.speed for m in _sync_modes_complex(lin, missing)}
+    for w in map(float, speeds):
+        sc = extra[w] if w in extra else batch[1][lin._batch_index[w]]
+        out.append(sc + 1j * w)
+    return out
+
+
+def _critical(m: _Modes, k: int) -> CriticalSpeed:
+    lam = m.lam[k]
+    rf, rb = float(m.rf[k]), float(m.rb[k])
+    tot = rf + rb if rf + rb > 0 else 1.0
+    return CriticalSpeed(speed=m.speed, growth_rate=float(lam.real),
+                         damping_ratio=float(-lam.real / abs(lam)) if abs(lam) > 0 else 0.0,
+                         log_decrement=float(-TWO_PI * lam.real / lam.imag),
+                         direction="forward" if rf >= rb else "backward", ellipticity=abs(rf - rb) / tot,
+                         forward_part=rf / tot)
+
+
+def find_critical_speeds(lin: Linearizer, speeds: np.ndarray) -> tuple[list[CriticalSpeed], list[str]]:
+    """The critical speeds (``CriticalSpeed``, by speed) within the speed range of ``speeds`` and notes on what was
+    left out. Along the grid of the (positive) speeds each whirl branch is followed by eigenvector continuity: the
+    modes at one speed are assigned to those at the next by the largest MAC (``MAC_MATCH`` at least, the step
+    halved up to ``MAX_HALVING`` times where it is not reached for a mode near the 1x line), never by their sorted
+    order, which shifts wherever a real (overdamped) pair turns complex. Where a branch's Im λ − Ω changes sign the
+    crossing is refined on that branch (false position, the mode followed by MAC) to 1e-10 of the speed and checked
+    against the eigenvalues there (|Im λ − Ω| ≤ 1e-8 Ω); it is a critical speed if the unbalance can excite the mode
+    (``EXCITABLE_FORWARD_PART``). Each gets its damping ratio, log decrement and whirl ellipse; ``too_damped`` ones
+    (ζ > ``TOO_DAMPED``) are listed and flagged."""
+    notes: list[str] = []
     try:
         lin.check_axisymmetric()
-    except ModelError:
-        return []
-
+    except ModelError as exc:
+        return [], [f"critical speeds not searched: {exc}"]
     fixed = bool(lin.anisotropic)
+    modes_at = (lambda w: _sync_modes_fixed(lin, w)) if fixed else (lambda w: _sync_modes_complex(lin, w))
+    grid = np.unique(np.asarray(speeds, float))
+    if np.any(grid < 0):
+        notes.append("critical speeds searched over the positive speeds only")
+    grid = grid[grid >= 0]
+    if len(grid) < 2:
+        return [], notes
+    cache: dict[float, _Modes] = {}
 
-    def forward(w):
-        if fixed:                  # every bending branch; the backward ones are dropped at the crossing
-            s, sigma, bending = lin.eigen_fixed(float(w))
-            keep = (s.imag >= 0) & bending
-            return np.sort(np.abs(s.imag[keep]))
-        s, sigma, bending = lin.eigen(float(w))
-        keep = (s.imag >= 0) & bending
-        f = np.abs(sigma[keep] * np.abs(s.imag[keep]) + w)
-        fw = np.sign(sigma[keep] * np.abs(s.imag[keep]) + w) > 0
-        return np.sort(f[fw])
+    def at(w: float) -> _Modes:
+        w = float(w)
+        if w not in cache:
+            cache[w] = modes_at([w])[0]
+        return cache[w]
 
-    out = []
-    if len(speeds) < 2:
-        return out
-    speeds = np.where(speeds == 0.0, 1e-9 * max(float(np.abs(speeds).max()), 1.0), speeds)
-    batch = None if fixed else lin.eigen_batch(speeds)
-    if batch is None:
-        grid = [forward(w) - w for w in speeds]
-    else:                                  # ``forward`` of every grid speed at once
-        s, sigma, bending = batch
-        a, w = np.abs(s.imag), speeds[:, None]
-        f = np.where((s.imag >= 0) & bending & (np.sign(sigma * a + w) > 0), np.abs(sigma * a + w), np.inf)
-        f.sort(axis=1)
-        count = np.isfinite(f).sum(axis=1)
-        grid = [f[i, :count[i]] - speeds[i] for i in range(len(speeds))]
-    k_max = min(len(g) for g in grid)
-    for k in range(k_max):
-        for i in range(len(speeds) - 1):
-            a, b = grid[i][k], grid[i + 1][k]
-            if a == 0:
-                out.append(float(speeds[i]))
-            elif a * b < 0:
-                lo, hi = float(speeds[i]), float(speeds[i + 1])
-                out.append(_root(lambda w: _branch(forward(w), k) - w, lo, hi, a))
-    if fixed:                      # anisotropic bearings: a split pair gives two critical speeds, unless backward
-        kept = []
-        for c in out:
-            s, sigma, bending = lin.eigen_fixed(c)
-            i = int(np.argmin(np.where((s.imag >= 0) & bending, np.abs(np.abs(s.imag) - c), np.inf)))
-            if sigma[i] >= 0:
-                kept.append(c)
-        out = kept
-    return sorted(set(round(c, 9) for c in out))
+    lam_grid = _whirl_eigenvalues(lin, grid, fixed)
+    candidates, lost = [], []
+
+    def interval(a: _Modes, b: _Modes, depth: int):
+        if not len(a.lam) or not len(b.lam):
+            return
+        from scipy.optimize import linear_sum_assignment
+        mac = _mac(a.V, b.V)
+        rows, cols = linear_sum_assignment(-mac)
+        lo_f, hi_f = 0.5 * a.speed, 2.0 * b.speed + 1e-12
+        poor = [(i, j) for i, j in zip(rows, cols) if mac[i, j] < MAC_MATCH
+                and (lo_f <= a.lam.imag[i] <= hi_f or lo_f <= b.lam.imag[j] <= hi_f)]
+        if poor and depth < MAX_HALVING:
+            mid = at(0.5 * (a.speed + b.speed))
+            interval(a, mid, depth + 1)
+            interval(mid, b, depth + 1)
+            return
+        unfollowed = False
+        for i, j in zip(rows, cols):
+            ga, gb = a.g[i], b.g[j]
+            if ga == 0.0 and a.lam.imag[i] > 0:
+                candidates.append((a, i))
+            elif ga * gb < 0:
+                if mac[i, j] < MAC_MATCH:
+                    unfollowed = True
+                else:
+                    candidates.append(_refine(at, a, i, b, j))
+        if unfollowed:                 # the shapes change too fast to follow (near a pair turning complex)
+            candidates.append(_bisect_count(at, a, b))
+
+    for k, (a, b) in enumerate(zip(grid[:-1], grid[1:])):
+        # followed where a branch may cross: the count of modes above the 1x line changes (each crossing changes it
+        # by one; real pairs turning complex do so at Im λ = 0, below the line), or a mode is within NEAR_STEPS
+        # steps of the line (two opposite crossings in one step)
+        la, lb, h = lam_grid[k], lam_grid[k + 1], NEAR_STEPS * (b - a)
+        if ((la.imag > a).sum() != (lb.imag > b).sum() or (np.abs(la.imag - a) <= h).any()
+                or (np.abs(lb.imag - b) <= h).any()):
+            interval(at(a), at(b), 0)
+    found, weak = [], []
+    for cand in candidates:
+        if cand is None or cand[0] is None:
+            if cand is not None:
+                lost.append(cand[2])
+            continue
+        m, k = cand[:2]
+        if abs(m.g[k]) > 1e-8 * max(m.speed, 1.0) or m.lam.imag[k] <= 0:
+            lost.append(m.speed)
+            continue
+        c = _critical(m, k)
+        if c.forward_part < EXCITABLE_FORWARD_PART:
+            weak.append(c.speed)
+            continue
+        if not any(abs(c.speed - d.speed) <= 1e-9 * max(c.speed, 1.0) and abs(c.growth_rate - d.growth_rate)
+                   <= 1e-9 * max(abs(c.growth_rate), c.speed) for d in found):
+            found.append(c)
+    if weak:
+        notes.append(f"{len(weak)} crossing(s) of the 1x line by a backward whirl the unbalance cannot excite (forward "
+                     f"part below {EXCITABLE_FORWARD_PART:g}) not listed as critical: at "
+                     + ", ".join(f"{w:.2f}" for w in sorted(weak)) + " rad/s")
+    if lost:
+        notes.append("a whirl branch crossing the 1x line could not be followed through its speed step (its mode "
+                     "changes too fast; refine the speed grid) near " + ", ".join(f"{w:.2f}" for w in sorted(lost))
+                     + " rad/s")
+    return sorted(found, key=lambda c: c.speed), notes
 
 
-def _branch(f, k):
-    """The k-th value of f, or NaN where there are fewer."""
-    return f[k] if len(f) > k else np.nan
-
-
-def _root(g, lo, hi, g_lo):
-    """A root of g in [lo, hi] (g(lo) = g_lo and g(hi) of opposite signs) to 1e-10 relative: Brent's method
-    (a few evaluations), bisection if g turns NaN inside (a branch that ends)."""
-    from scipy.optimize import brentq
-    try:
-        return float(brentq(lambda w: float(g(w)) if np.isfinite(g(w)) else _nan(), lo, hi,
-                            xtol=1e-10 * max(hi, 1.0), rtol=1e-12))
-    except (ValueError, FloatingPointError):
-        pass
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        gm = g(mid)
-        if not np.isfinite(gm):
+def _refine(at, a: _Modes, i: int, b: _Modes, j: int):
+    """(modes at the crossing, index of the mode there) of the branch through mode i at speed a and mode j at b
+    (Im λ − Ω of opposite signs): false position with the Illinois correction, the mode at each new speed the one
+    with the largest MAC to the bracket's ends; (None, None, speed) if it cannot be followed."""
+    lo, hi = a, b
+    klo, khi = i, j
+    glo, ghi = float(a.g[i]), float(b.g[j])          # the values false position uses (halved by Illinois)
+    side = 0
+    for _ in range(200):
+        if hi.speed - lo.speed <= 1e-10 * max(hi.speed, 1.0):
             break
-        if gm * g_lo > 0:
-            lo, g_lo = mid, gm
+        w = hi.speed - ghi * (hi.speed - lo.speed) / (ghi - glo)
+        if not lo.speed < w < hi.speed:
+            w = 0.5 * (lo.speed + hi.speed)
+        m = at(w)
+        if not len(m.lam):
+            return None, None, w
+        score = _mac(lo.V[:, [klo]], m.V)[0] + _mac(hi.V[:, [khi]], m.V)[0]
+        k = int(np.argmax(score))
+        if max(_mac(lo.V[:, [klo]], m.V[:, [k]])[0, 0], _mac(hi.V[:, [khi]], m.V[:, [k]])[0, 0]) < MAC_MATCH:
+            return None, None, w
+        g = float(m.g[k])
+        if g == 0.0:
+            return m, k
+        if (g < 0) == (float(lo.g[klo]) < 0):
+            lo, klo, glo = m, k, g
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        else:
+            hi, khi, ghi = m, k, g
+            if side == 1:
+                glo *= 0.5
+            side = 1
+    return (lo, klo) if abs(lo.g[klo]) <= abs(hi.g[khi]) else (hi, khi)
+
+
+def _bisect_count(at, a: _Modes, b: _Modes):
+    """(modes, index) of a crossing in [a, b] found without following shapes: bisection on the number of modes above
+    the 1x line, which a crossing changes by one, to 1e-10 of the speed, the crossing mode there the one nearest the
+    line; (None, None, speed) if the number is the same at both ends (the crossings there cancel in the count)."""
+    def above(m):
+        return int((m.g > 0).sum())
+
+    lo, hi = a, b
+    n_lo = above(lo)
+    if n_lo == above(hi):
+        return None, None, 0.5 * (a.speed + b.speed)
+    while hi.speed - lo.speed > 1e-10 * max(hi.speed, 1.0):
+        mid = at(0.5 * (lo.speed + hi.speed))
+        if above(mid) == n_lo:
+            lo = mid
         else:
             hi = mid
-        if hi - lo < 1e-10 * max(hi, 1.0):
-            break
-    return 0.5 * (lo + hi)
+    m = lo if np.min(np.abs(lo.g), initial=np.inf) <= np.min(np.abs(hi.g), initial=np.inf) else hi
+    return (m, int(np.argmin(np.abs(m.g)))) if len(m.lam) else (None, None, m.speed)
 
 
-def _nan():
-    raise FloatingPointError("branch ends")
+def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
+    """The speeds (rad/s) of ``find_critical_speeds``."""
+    return [c.speed for c in find_critical_speeds(lin, speeds)[0]]
 
 
 def rpm(w):
@@ -956,7 +1245,8 @@ class UnbalanceResponse:
 
 def unbalance_response(scenario: Scenario, speeds=None, points=None, *, joint: str | None = None) -> UnbalanceResponse:
     """The unbalance response (``UnbalanceResponse``) of a scenario at its ``outputs.points`` (or ``points``:
-    name -> (body, at)) over ``speeds`` (rad/s or a spec string; default the scenario's ``modes.speeds``).
+    name -> (body, at)) over ``speeds`` (rad/s, or a spec as ``modes`` takes it: '0:4500:46 rpm', '0, 2250 rpm',
+    [0, '2250 rpm']; default the scenario's ``modes.speeds``).
 
     In the non-rotating formulation (``Linearizer.fixed_frame_model``), a force f constant in the body frame
     (the linear form's constant term: the centrifugal force of the unbalance, Ω² times the disks' offset
@@ -964,7 +1254,6 @@ def unbalance_response(scenario: Scenario, speeds=None, points=None, *, joint: s
     (K_ξ − Ω² M + iΩ C_ξ) Ξ = F and U_P = A S_P Ξ (S_P at P, A the body frame's axes when the frames coincide;
     exact for points on the spin axis). Loads along the axis or in torsion are static, not synchronous: left out.
     Valid wherever the inertial frame is (``check_axisymmetric``), anisotropic bearings included."""
-    from .units import speeds_to_si
     joint = joint or (scenario.modes.joint if scenario.modes else None)
     lin = Linearizer(scenario, joint=joint)
     lin.check_axisymmetric()
@@ -972,9 +1261,7 @@ def unbalance_response(scenario: Scenario, speeds=None, points=None, *, joint: s
         if scenario.modes is None or scenario.modes.speeds is None:
             raise ModelError("unbalance response: no speeds given (use --speeds or the scenario's modes.speeds)")
         speeds = np.asarray(scenario.modes.speeds, float)
-    elif isinstance(speeds, str):
-        speeds = speeds_to_si(speeds)
-    speeds = np.atleast_1d(np.asarray(speeds, float))
+    speeds = _speeds(speeds)
     if points is None:
         points = {k: (p.body, p.at) for k, p in scenario.outputs.points.items()}
     if not points:

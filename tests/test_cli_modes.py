@@ -30,7 +30,10 @@ def test_out_writes_plots_and_uses_scenario_defaults(tmp_path, capsys):
     scen = str(REPO / "scenarios" / "campbell_seed.yaml")          # modes: 0:25000:201 rpm, inertial
     assert cli.main(["modes", scen, "--out", str(out), "--set", "modes.speeds=0:25000:21 rpm"]) == 0
     text = capsys.readouterr().out
-    assert "inertial-frame" in text and "2443.3 rpm" in text and "9773.3 rpm" in text
+    assert "inertial-frame" in text
+    crit = text.split("critical speeds")[1].splitlines()          # the table of critical speeds: rpm, rad/s, ...
+    assert [ln.split()[:2] for ln in crit if ln.strip()[:1].isdigit()][:2] == [["2443.3", "255.86"],
+                                                                                ["9773.3", "1023.46"]]
     for name in ("campbell.png", "stability.png"):
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     data = json.loads((out / "modes.json").read_text())

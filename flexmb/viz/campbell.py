@@ -87,12 +87,13 @@ def plot_fan(camps, path, *, title: str = "") -> Path:
 
 def plot_campbell(camps, path, *, title: str = "") -> Path:
     """Whirl frequency (Hz, rad/s on the right) against speed (rpm) for one or more ``Campbell``s,
-    with the 1x line and the critical speeds (1x line crossing a forward-whirl branch) marked; a fan plot
-    (``plot_fan``) for bodies spun about a transverse axis."""
+    with the 1x line and the critical speeds (the 1x line crossing a branch the unbalance excites) marked, each
+    with the damping ratio ζ of its mode there, those too damped to matter (``flexmb.linear.TOO_DAMPED``) in grey;
+    a fan plot (``plot_fan``) for bodies spun about a transverse axis."""
     if all(c.transverse for c in camps):
         return plot_fan(camps, path, title=title)
     fig, ax = _figure((9, 5.6))
-    top, hidden = 0.0, False
+    top, hidden, damped_shown = 0.0, False, False
     smax = max(float(np.max(c.speeds)) for c in camps) * 60 / TWO_PI
     for j, c in enumerate(camps):
         col = _COLORS[j % len(_COLORS)]
@@ -107,12 +108,22 @@ def plot_campbell(camps, path, *, title: str = "") -> Path:
             near = f[f <= 3.0 * float(np.max(c.speeds))]
             top = max(top, float(np.nanmax(low)) / TWO_PI, float(near.max()) / TWO_PI if near.size else 0.0)
             hidden = hidden or bool(np.nanmax(f) / TWO_PI > 1.08 * max(top, smax / 60))
+        details = list(getattr(c, "critical", None) or [])
         for k, cs in enumerate(c.critical_speeds):
             r = cs * 60 / TWO_PI
-            ax.plot([r], [cs / TWO_PI], marker="o", markersize=7, markerfacecolor="none", color="k", zorder=5)
+            damped = k < len(details) and details[k].too_damped
+            ax.plot([r], [cs / TWO_PI], marker="o", markersize=7, markerfacecolor="none",
+                    color="0.6" if damped else "k", linestyle="none", zorder=5,
+                    label=None if not damped or damped_shown else "critical speed too damped to matter")
+            damped_shown = damped_shown or damped
             if j == 0:
-                ax.annotate(f"{r:.0f} rpm", (r, cs / TWO_PI), textcoords="offset points", xytext=(6, -12),
-                            fontsize=8)
+                tag = ""
+                if k < len(details):
+                    tag = f", ζ {details[k].damping_ratio:.2g}" + (" (too damped)" if damped else "")
+                near = k > 0 and abs(cs - c.critical_speeds[k - 1]) < 0.04 * max(c.critical_speeds)
+                ax.annotate(f"{r:.0f} rpm{tag}", (r, cs / TWO_PI), textcoords="offset points",
+                            xytext=(-70, 6) if near and k % 2 else (6, -12), fontsize=8,
+                            color="0.5" if damped else "k")
     ax.plot([0, smax], [0, smax / 60], "k--", linewidth=1, label="1x (synchronous)")
     ax.set_xlim(0, smax)
     ax.set_ylim(0, 1.08 * max(top, smax / 60))
