@@ -1,8 +1,10 @@
 """The model of a scenario: everything that does not change during a run, built once.
 
-``build_model(scenario)`` returns a frozen ``Model``: the bodies' equations and shape sets, the markers
-(body points used by joints, constraints, force elements and outputs), the Pinocchio skeleton with the
-markers' virtual joints, the drivers, force elements and constraints, and the state layout. The
+``build_model(scenario)`` returns a ``Model`` (a frozen dataclass): the bodies' equations and shape sets, the
+markers (body points used by joints, constraints, force elements and outputs), the Pinocchio skeleton with the
+markers' virtual joints, the drivers, force elements and constraints, and the state layout. It is not bound yet:
+``flexmb.prepare.prepare`` (what every verb uses) binds its constraints and force elements to the initial state
+and freezes it (``freeze``: ``Model.bound``, read-only arrays and tables, no second binding). The
 algorithms (``flexmb.dynamics``) are functions of (model, data, t, y); ``make_data(model)`` gives the
 workspace (Pinocchio data and scratch arrays) they write into.
 
@@ -166,7 +168,7 @@ def _marker_name(body: str, at) -> str:
 
 
 def build_model(scenario: Scenario) -> Model:
-    """The frozen model of a validated scenario. Raises ``ModelError`` (with the file and line of the
+    """The model of a validated scenario, not yet bound (``flexmb.prepare.prepare`` binds and freezes it). Raises ``ModelError`` (with the file and line of the
     offending key) for what validation could not see: a body that cannot move freely on an undriven
     joint, and the like."""
     # ---- bodies (equations and shape sets first: markers on flexible bodies need S and Ψ)
