@@ -2,8 +2,9 @@
 # 1.2e7 N/m vertically, 2000 N s/m) at its journals, spinning at a constant 6000 rpm with its unbalance.
 # Expect: the bearings' anisotropy makes the rotating-frame equations periodic, so flexmb modes uses the
 # non-rotating formulation (--frame inertial): the first bending pair split into 280.1 and 295.4 rad/s (44.6,
-# 47.0 Hz), lightly damped (the stiff bearings hardly move); forward critical speeds 2821 and 9160 rpm; the
-# unbalance response peaks sharply at 2821 rpm, about 4.9 mm on the disks (flexmb modes
+# 47.0 Hz), lightly damped (the stiff bearings hardly move); critical speeds 2675 (the split pair's lower mode, a
+# nearly linear whirl in z), 2821, 7870 and 9160 rpm; the unbalance response peaks sharply at 2821 rpm, about
+# 4.9 mm on the disks in y (2 mm in z at 2674 rpm) (flexmb modes
 # scenarios/stepped_rotor.yaml --unbalance --out DIR: campbell.png, bode.png). The time run (exact propagation
 # in the non-rotating frame) starts from rest: the 0.09 mm elliptical unbalance whirl of the disks at 6000 rpm
 # plus the slowly decaying free whirl the start excites.

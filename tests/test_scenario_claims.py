@@ -285,14 +285,14 @@ def test_fe_seed_shaft_follows_the_analytic_one():
 
 
 def test_stepped_rotor_claims():
-    """stepped_rotor.yaml's header: first pair 280.1 / 295.4 rad/s at rest, forward critical speeds 2821 and 9160
-    rpm, the unbalance response on the disks peaking at 2821 rpm at about 4.9 mm; in time, the disks' whirl
-    about 0.09 mm at 6000 rpm (exact propagation in the non-rotating frame)."""
+    """stepped_rotor.yaml's header: first pair 280.1 / 295.4 rad/s at rest, critical speeds 2675 (nearly linear, in
+    z), 2821, 7870 and 9160 rpm, the unbalance response on the disks peaking at 2821 rpm at about 4.9 mm; in time,
+    the disks' whirl about 0.09 mm at 6000 rpm (exact propagation in the non-rotating frame)."""
     from flexmb.linear import unbalance_response
     sc = flexmb.load(str(REPO / "scenarios" / "stepped_rotor.yaml"))
     camp = flexmb.modes(sc, frame="inertial")
     assert camp.frequencies[0, :2] == pytest.approx([280.1, 295.4], abs=0.05)
-    assert np.array(camp.critical_speeds) / RPM == pytest.approx([2821, 9160], abs=0.5)
+    assert np.array(camp.critical_speeds) / RPM == pytest.approx([2675, 2821, 7870, 9160], abs=0.5)
     r = unbalance_response(sc, np.linspace(2000, 3500, 1501) * RPM)
     amp = np.abs(r.points["disk1"][:, 1])
     assert r.speeds[np.argmax(amp)] / RPM == pytest.approx(2821, abs=1) and 4.85e-3 <= amp.max() <= 4.95e-3
