@@ -879,16 +879,16 @@ AF ≈ 1/(2ζ) below 2.5 (API 617/684 call such a mode critically damped and ask
 the response passes such a speed with at most 2.5 times the static deflection of its unbalance."""
 
 MAC_MATCH = 0.8
-"""Smallest modal assurance criterion with which a mode at one speed continues a branch at the next (the modes'
-state vectors [x; λx/|λ|]); below it the speed step is halved (``MAX_HALVING`` times at most)."""
+"""Smallest modal assurance criterion |aᴴb|² with which a mode at one speed continues a branch at the next (the
+modes' unit state vectors [x; λx/|λ|]); below it the speed step is halved (``MAX_HALVING`` times at most)."""
 
 MAX_HALVING = 6
 
-NEAR_STEPS = 3.0
+NEAR_STEPS = 2.0
 """A grid step is followed mode by mode (eigenvectors, MAC) where the count of modes above the 1x line changes or a
-mode is within this many steps of the line at either end: a branch crossing the line changes Im λ − Ω by its slope
-times the step, and whirl branches climb at most about twice as fast as the speed (a disk's forward whirl,
-dω/dΩ → J_p/J_d ≤ 2)."""
+mode is within this many steps of the line at either end: a branch crossing the line within the step is that close
+at its ends, Im λ − Ω changing at most twice as fast as the speed (a backward whirl falls no faster than the speed
+rises, dω/dΩ ≥ −1; a forward one climbs at most J_p/J_d ≤ 2 times as fast)."""
 
 
 @dataclass(frozen=True)
@@ -937,30 +937,49 @@ class CriticalSpeed:
                 "nearly_linear": self.nearly_linear, "too_damped": self.too_damped}
 
 
-@dataclass(frozen=True)
 class _Modes:
-    """The whirling modes at one speed (inertial frame): eigenvalues lam (m,), unit state vectors V (k, m) for the
-    MAC, forward and backward whirl radii rf, rb (m,)."""
-    speed: float
-    lam: np.ndarray
-    V: np.ndarray
-    rf: np.ndarray
-    rb: np.ndarray
+    """The whirling modes at one speed (inertial frame): eigenvalues lam (m,) and, formed for the modes asked, their
+    eigenvectors' coordinate part x (``vectors(idx) -> (n, len(idx))``), the unit state vectors [x; λx/|λ|] the MAC
+    compares (``states``) and the forward and backward whirl radii (``radii``): in a complex whirl coordinate (``pairs``
+    None: x per pair is ζ = q_y + i q_z, a circular whirl, R_f = |x| where Im λ > 0, R_b = |x| where Im λ < 0) or from
+    the y/z pairs (iy, iz) of real coordinates (per pair R_f = |Y + iZ| / 2, R_b = |Y − iZ| / 2 for y = Re(Y e^{iωt}),
+    z = Re(Z e^{iωt}), summed in quadrature over the pairs: R_f > R_b exactly where ``_whirl_sense`` says forward,
+    R_f² − R_b² = −Σ Im(conj(Y) Z))."""
 
-    @property
-    def g(self) -> np.ndarray:
-        """Im λ − Ω: zero on the 1x line."""
-        return self.lam.imag - self.speed
+    def __init__(self, speed: float, lam: np.ndarray, vectors, pairs=None):
+        self.speed, self.lam = float(speed), lam
+        self.g = lam.imag - self.speed               # Im λ − Ω: zero on the 1x line
+        self._vectors, self._pairs, self._x = vectors, pairs, {}
 
+    def near(self, h: float) -> np.ndarray:
+        """Indices of the modes within h (rad/s) of the 1x line."""
+        return np.flatnonzero(np.abs(self.g) <= h)
 
-def _unit_states(x: np.ndarray, lam: np.ndarray) -> np.ndarray:
-    """[x; (λ/|λ|) x] per column, of unit length: the MAC's vectors (the velocity's phase tells a mode with
-    eigenvalue λ from one with the same shape and another λ, e.g. ±iω of a whirl pair at rest)."""
-    a = np.abs(lam)
-    ph = np.where(a > 0, lam / np.where(a > 0, a, 1.0), 0.0)
-    V = np.concatenate([x, x * ph[None, :]], axis=0)
-    n = np.linalg.norm(V, axis=0)
-    return V / np.where(n > 0, n, 1.0)
+    def x(self, idx) -> np.ndarray:
+        todo = [int(k) for k in idx if int(k) not in self._x]
+        if todo:
+            for k, col in zip(todo, self._vectors(np.array(todo, int)).T):
+                self._x[k] = col
+        return np.stack([self._x[int(k)] for k in idx], axis=1)
+
+    def states(self, idx) -> np.ndarray:
+        """[x; (λ/|λ|) x] per mode, of unit length (the velocity's phase tells a mode with eigenvalue λ from one with
+        the same shape and another λ, e.g. ±iω of a whirl pair at rest)."""
+        x, lam = self.x(idx), self.lam[np.asarray(idx, int)]
+        a = np.abs(lam)
+        ph = np.where(a > 0, lam / np.where(a > 0, a, 1.0), 0.0)
+        V = np.concatenate([x, x * ph[None, :]], axis=0)
+        n = np.linalg.norm(V, axis=0)
+        return V / np.where(n > 0, n, 1.0)
+
+    def radii(self, k: int) -> tuple[float, float]:
+        """(R_f, R_b) of mode k."""
+        x = self.x([k])[:, 0]
+        if self._pairs is None:
+            r = float(np.linalg.norm(x))
+            return (r, 0.0) if self.lam[k].imag > 0 else (0.0, r)
+        iy, iz = self._pairs
+        return 0.5 * float(np.linalg.norm(x[iy] + 1j * x[iz])), 0.5 * float(np.linalg.norm(x[iy] - 1j * x[iz]))
 
 
 def _mac(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -968,91 +987,93 @@ def _mac(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return np.abs(A.conj().T @ B) ** 2
 
 
-def _sync_modes_complex(lin, speeds) -> list:
-    """``_Modes`` of an axisymmetric rotor from its complex whirl block (``_complex_split``): ζ = q_y + i q_z ∝ e^{st},
-    in the non-rotating frame λ = s + iΩ; a circular whirl, forward (R_b = 0) where Im λ > 0, backward (R_f = 0)
-    where Im λ < 0. Every speed at once where the state matrix is a polynomial in the speed."""
-    speeds = np.asarray(speeds, float)
+def _inverse_iteration(A: np.ndarray, lams: np.ndarray) -> np.ndarray:
+    """Eigenvectors (columns) of A for its eigenvalues lams: two steps of inverse iteration each, shifted 1e-10 (relative)
+    off the eigenvalue (LU of A − σI once per eigenvalue; the error of the vector is the shift over the gap to the next
+    eigenvalue)."""
+    import scipy.linalg
+    n = len(A)
+    rng = np.random.default_rng(20260)
+    b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    out = np.empty((n, len(lams)), complex)
+    eye = np.eye(n)
+    for k, lam in enumerate(lams):
+        sigma = lam + 1e-10 * (abs(lam) + 1.0) * (1.0 + 1.0j)
+        lu = scipy.linalg.lu_factor(A - sigma * eye, check_finite=False)
+        y = b
+        for _ in range(2):
+            y = scipy.linalg.lu_solve(lu, y, check_finite=False)
+            y = y / np.linalg.norm(y)
+        out[:, k] = y
+    return out
+
+
+def _complex_state(lin, w: float) -> np.ndarray:
+    """The first-order state matrix of the complex whirl block (``_complex_split``) at speed w (body frame)."""
     blocks = lin._state_poly
     if blocks is not None:
         A0, A1, A2 = blocks[0]
-        v = speeds[:, None, None]
-        s, X = np.linalg.eig(A0[None] + v * (A1[None] + v * A2[None]))
+        return A0 + w * (A1 + w * A2)
+    lm = lin.linear_model(float(w))
+    M, C, K = (lin._whirl_block(Y) for Y in (lm.M, lm.C, lm.K))
+    n = len(M)
+    A = np.zeros((2 * n, 2 * n), complex)
+    A[:n, n:] = np.eye(n)
+    A[n:] = -np.linalg.solve(M, np.concatenate([K, C], axis=1))
+    return A
+
+
+def _modes_complex(lin, w: float) -> _Modes:
+    """``_Modes`` of an axisymmetric rotor from its complex whirl block: ζ = q_y + i q_z ∝ e^{st}, in the non-rotating
+    frame λ = s + iΩ, a circular whirl, forward where Im λ > 0. The eigenvalues from ``prefetch``'s batch where it holds
+    the speed, else eigvals; eigenvectors only for the modes asked (inverse iteration)."""
+    w = float(w)
+    k = lin._batch_index.get(w) if lin._batch is not None else None
+    A = None
+    if k is not None:
+        sc = lin._batch[1][k]
     else:
-        s, X = [], []
-        for w in speeds:
-            lm = lin.linear_model(float(w))
-            M, C, K = (lin._whirl_block(Y) for Y in (lm.M, lm.C, lm.K))
-            n = len(M)
-            A = np.zeros((2 * n, 2 * n), complex)
-            A[:n, n:] = np.eye(n)
-            A[n:] = -np.linalg.solve(M, np.concatenate([K, C], axis=1))
-            a, b = np.linalg.eig(A)
-            s.append(a)
-            X.append(b)
-        s, X = np.array(s), np.array(X)
-    n = X.shape[-1] // 2
-    out = []
-    for w, sk, Xk in zip(speeds, s, X):
-        lam = sk + 1j * w
-        x = Xk[:n]
-        r = np.linalg.norm(x, axis=0)
-        out.append(_Modes(float(w), lam, _unit_states(x, lam), np.where(lam.imag > 0, r, 0.0),
-                          np.where(lam.imag < 0, r, 0.0)))
-    return out
+        A = _complex_state(lin, w)
+        sc = np.linalg.eigvals(A)
+    state = {"A": A}
+
+    def vectors(idx):
+        if state["A"] is None:
+            state["A"] = _complex_state(lin, w)
+        return _inverse_iteration(state["A"], sc[idx])[:len(sc) // 2]
+
+    return _Modes(w, sc + 1j * w, vectors)
 
 
-def _sync_modes_fixed(lin, speeds) -> list:
-    """``_Modes`` of the non-rotating-frame model (anisotropic bearings): the oscillating bending modes (Im λ > 0,
-    one of each conjugate pair; real eigenvalues do not whirl) with their whirl ellipses from the y/z pairs of
-    the eigenvector x: per pair R_f = |Y + iZ| / 2 and R_b = |Y − iZ| / 2 (y = Re(Y e^{iωt}), z = Re(Z e^{iωt})),
-    summed in quadrature over the pairs (R_f > R_b exactly where ``_whirl_sense`` says forward: R_f² − R_b² =
-    −Σ Im(conj(Y) Z))."""
+def _modes_fixed(lin, w: float) -> _Modes:
+    """``_Modes`` of the non-rotating-frame model (anisotropic bearings): the oscillating bending modes (Im λ > 0, one of
+    each conjugate pair; real eigenvalues do not whirl) with the eigenvectors of ``eigen_fixed`` (cached)."""
+    w = float(w)
+    lin.eigen_fixed(w)
+    s, X, _, _, bending = lin._solved[("fixed", w)]
+    keep = (s.imag > 0) & bending
+    x = X[:lin.n, keep]
     pairs = lin._yz_pairs()
-    iy, iz = pairs[:, 0], pairs[:, 1]
-    out = []
-    for w in np.asarray(speeds, float):
-        lin.eigen_fixed(float(w))
-        s, X, M, sigma, bending = lin._solved[("fixed", float(w))]
-        keep = (s.imag > 0) & bending
-        lam, x = s[keep], X[:lin.n, keep]
-        Y, Z = x[iy], x[iz]
-        rf = 0.5 * np.linalg.norm(Y + 1j * Z, axis=0)
-        rb = 0.5 * np.linalg.norm(Y - 1j * Z, axis=0)
-        out.append(_Modes(float(w), lam, _unit_states(x, lam), rf, rb))
-    return out
+    return _Modes(w, s[keep], lambda idx: x[:, idx], (pairs[:, 0], pairs[:, 1]))
 
 
-def _whirl_eigenvalues(lin, speeds, fixed: bool) -> list:
-    """Per speed the eigenvalues λ (inertial frame) of ``_Modes`` without the eigenvectors: from ``prefetch``'s batch
-    or the cached solutions where there are."""
-    out = []
-    if fixed:
-        for w in speeds:
-            lin.eigen_fixed(float(w))
-            s, _, _, _, bending = lin._solved[("fixed", float(w))]
-            out.append(s[(s.imag > 0) & bending])
-        return out
+def _grid_summary(lin, grid: np.ndarray, at) -> tuple[np.ndarray, np.ndarray]:
+    """Per grid speed: the number of modes above the 1x line and the smallest |Im λ − Ω| (rad/s), from ``prefetch``'s
+    batch at once where it holds every speed (an axisymmetric rotor), else speed by speed (``at``)."""
     batch = lin._batch
-    missing = [float(w) for w in speeds if batch is None or float(w) not in lin._batch_index]
-    extra = {}
-    if missing:
-        blocks = lin._state_poly
-        if blocks is not None:
-            A0, A1, A2 = blocks[0]
-            v = np.array(missing)[:, None, None]
-            extra = dict(zip(missing, np.linalg.eigvals(A0[None] + v * (A1[None] + v * A2[None]))))
-        else:
-            extra = {m.speed: m.lam - 1j * m.speed for m in _sync_modes_complex(lin, missing)}
-    for w in map(float, speeds):
-        sc = extra[w] if w in extra else batch[1][lin._batch_index[w]]
-        out.append(sc + 1j * w)
-    return out
+    if not lin.anisotropic and batch is not None and all(float(w) in lin._batch_index for w in grid):
+        G = batch[1][[lin._batch_index[float(w)] for w in grid]].imag    # Im λ − Ω = Im s (body frame)
+        return (G > 0).sum(axis=1), np.abs(G).min(axis=1, initial=np.inf)
+    above, nearest = np.empty(len(grid), int), np.empty(len(grid))
+    for k, w in enumerate(grid):
+        g = at(w).g
+        above[k], nearest[k] = int((g > 0).sum()), np.abs(g).min(initial=np.inf)
+    return above, nearest
 
 
 def _critical(m: _Modes, k: int) -> CriticalSpeed:
     lam = m.lam[k]
-    rf, rb = float(m.rf[k]), float(m.rb[k])
+    rf, rb = m.radii(k)
     tot = rf + rb if rf + rb > 0 else 1.0
     return CriticalSpeed(speed=m.speed, growth_rate=float(lam.real),
                          damping_ratio=float(-lam.real / abs(lam)) if abs(lam) > 0 else 0.0,
@@ -1063,21 +1084,22 @@ def _critical(m: _Modes, k: int) -> CriticalSpeed:
 
 def find_critical_speeds(lin: Linearizer, speeds: np.ndarray) -> tuple[list[CriticalSpeed], list[str]]:
     """The critical speeds (``CriticalSpeed``, by speed) within the speed range of ``speeds`` and notes on what was
-    left out. Along the grid of the (positive) speeds each whirl branch is followed by eigenvector continuity: the
-    modes at one speed are assigned to those at the next by the largest MAC (``MAC_MATCH`` at least, the step
-    halved up to ``MAX_HALVING`` times where it is not reached for a mode near the 1x line), never by their sorted
-    order, which shifts wherever a real (overdamped) pair turns complex. Where a branch's Im λ − Ω changes sign the
-    crossing is refined on that branch (false position, the mode followed by MAC) to 1e-10 of the speed and checked
-    against the eigenvalues there (|Im λ − Ω| ≤ 1e-8 Ω); it is a critical speed if the unbalance can excite the mode
-    (``EXCITABLE_FORWARD_PART``). Each gets its damping ratio, log decrement and whirl ellipse; ``too_damped`` ones
-    (ζ > ``TOO_DAMPED``) are listed and flagged."""
+    left out. Along the grid of the (positive) speeds each whirl branch is followed by eigenvector continuity: over a
+    step the modes near the 1x line at one end (within ``NEAR_STEPS`` steps) are assigned to those at the other by the
+    largest MAC (``MAC_MATCH`` at least, the step halved up to ``MAX_HALVING`` times where it is not reached), never by
+    their sorted order, which shifts wherever a real (overdamped) pair turns complex. Only steps where the count of
+    modes above the line changes or a mode is that near it are followed. Where a branch's Im λ − Ω changes sign the
+    crossing is refined on that branch (false position, the mode followed by MAC; bisection on the count above the
+    line where shapes cannot be followed) to 1e-10 of the speed and checked against the eigenvalues there
+    (|Im λ − Ω| ≤ 1e-8 Ω); it is a critical speed if the unbalance can excite the mode (``EXCITABLE_FORWARD_PART``).
+    Each gets its damping ratio, log decrement and whirl ellipse; ``too_damped`` ones (ζ > ``TOO_DAMPED``) are listed
+    and flagged."""
     notes: list[str] = []
     try:
         lin.check_axisymmetric()
     except ModelError as exc:
         return [], [f"critical speeds not searched: {exc}"]
-    fixed = bool(lin.anisotropic)
-    modes_at = (lambda w: _sync_modes_fixed(lin, w)) if fixed else (lambda w: _sync_modes_complex(lin, w))
+    make = _modes_fixed if lin.anisotropic else _modes_complex
     grid = np.unique(np.asarray(speeds, float))
     if np.any(grid < 0):
         notes.append("critical speeds searched over the positive speeds only")
@@ -1089,52 +1111,54 @@ def find_critical_speeds(lin: Linearizer, speeds: np.ndarray) -> tuple[list[Crit
     def at(w: float) -> _Modes:
         w = float(w)
         if w not in cache:
-            cache[w] = modes_at([w])[0]
+            cache[w] = make(lin, w)
         return cache[w]
 
-    lam_grid = _whirl_eigenvalues(lin, grid, fixed)
-    candidates, lost = [], []
+    candidates = []
 
     def interval(a: _Modes, b: _Modes, depth: int):
-        if not len(a.lam) or not len(b.lam):
-            return
         from scipy.optimize import linear_sum_assignment
-        mac = _mac(a.V, b.V)
+        h = NEAR_STEPS * (b.speed - a.speed)
+        ia, ib = a.near(h), b.near(h)
+        changed = int((a.g > 0).sum()) != int((b.g > 0).sum())
+        if not len(ia) or not len(ib):
+            if changed:                # a branch steeper than NEAR_STEPS allows: found by its count
+                candidates.append(_bisect_count(at, a, b))
+            return
+        mac = _mac(a.states(ia), b.states(ib))
         rows, cols = linear_sum_assignment(-mac)
-        lo_f, hi_f = 0.5 * a.speed, 2.0 * b.speed + 1e-12
-        poor = [(i, j) for i, j in zip(rows, cols) if mac[i, j] < MAC_MATCH
-                and (lo_f <= a.lam.imag[i] <= hi_f or lo_f <= b.lam.imag[j] <= hi_f)]
+        poor = any(mac[r, c] < MAC_MATCH for r, c in zip(rows, cols))
         if poor and depth < MAX_HALVING:
             mid = at(0.5 * (a.speed + b.speed))
             interval(a, mid, depth + 1)
             interval(mid, b, depth + 1)
             return
-        unfollowed = False
-        for i, j in zip(rows, cols):
+        unfollowed, crossed = False, 0
+        for r, c in zip(rows, cols):
+            i, j = int(ia[r]), int(ib[c])
             ga, gb = a.g[i], b.g[j]
             if ga == 0.0 and a.lam.imag[i] > 0:
                 candidates.append((a, i))
             elif ga * gb < 0:
-                if mac[i, j] < MAC_MATCH:
+                crossed += 1
+                if mac[r, c] < MAC_MATCH:
                     unfollowed = True
                 else:
                     candidates.append(_refine(at, a, i, b, j))
-        if unfollowed:                 # the shapes change too fast to follow (near a pair turning complex)
+        if unfollowed or (changed and not crossed):     # shapes too fast to follow (near a pair turning complex)
             candidates.append(_bisect_count(at, a, b))
 
-    for k, (a, b) in enumerate(zip(grid[:-1], grid[1:])):
-        # followed where a branch may cross: the count of modes above the 1x line changes (each crossing changes it
-        # by one; real pairs turning complex do so at Im λ = 0, below the line), or a mode is within NEAR_STEPS
-        # steps of the line (two opposite crossings in one step)
-        la, lb, h = lam_grid[k], lam_grid[k + 1], NEAR_STEPS * (b - a)
-        if ((la.imag > a).sum() != (lb.imag > b).sum() or (np.abs(la.imag - a) <= h).any()
-                or (np.abs(lb.imag - b) <= h).any()):
-            interval(at(a), at(b), 0)
-    found, weak = [], []
+    # the steps followed mode by mode: where the count of modes above the 1x line changes (each crossing changes it
+    # by one; real pairs turning complex do so at Im λ = 0, below the line) or a mode is within NEAR_STEPS steps of
+    # the line at either end (a crossing within the step, or two opposite ones)
+    above, nearest = _grid_summary(lin, grid, at)
+    h = NEAR_STEPS * np.diff(grid)
+    for k in np.flatnonzero((above[:-1] != above[1:]) | (nearest[:-1] <= h) | (nearest[1:] <= h)):
+        interval(at(grid[k]), at(grid[k + 1]), 0)
+    found, weak, lost = [], [], []
     for cand in candidates:
-        if cand is None or cand[0] is None:
-            if cand is not None:
-                lost.append(cand[2])
+        if cand[0] is None:
+            lost.append(cand[2])
             continue
         m, k = cand[:2]
         if abs(m.g[k]) > 1e-8 * max(m.speed, 1.0) or m.lam.imag[k] <= 0:
@@ -1160,10 +1184,9 @@ def find_critical_speeds(lin: Linearizer, speeds: np.ndarray) -> tuple[list[Crit
 
 def _refine(at, a: _Modes, i: int, b: _Modes, j: int):
     """(modes at the crossing, index of the mode there) of the branch through mode i at speed a and mode j at b
-    (Im λ − Ω of opposite signs): false position with the Illinois correction, the mode at each new speed the one
-    with the largest MAC to the bracket's ends; (None, None, speed) if it cannot be followed."""
-    lo, hi = a, b
-    klo, khi = i, j
+    (Im λ − Ω of opposite signs): false position with the Illinois correction, the mode at each new speed the one near
+    the line with the largest MAC to the bracket's ends; (None, None, speed) if it cannot be followed."""
+    lo, hi, klo, khi = a, b, i, j
     glo, ghi = float(a.g[i]), float(b.g[j])          # the values false position uses (halved by Illinois)
     side = 0
     for _ in range(200):
@@ -1173,12 +1196,17 @@ def _refine(at, a: _Modes, i: int, b: _Modes, j: int):
         if not lo.speed < w < hi.speed:
             w = 0.5 * (lo.speed + hi.speed)
         m = at(w)
-        if not len(m.lam):
+        idx = m.near(NEAR_STEPS * (hi.speed - lo.speed))
+        if not len(idx):
+            if not len(m.lam):
+                return None, None, w
+            idx = np.array([int(np.argmin(np.abs(m.g)))])
+        V = m.states(idx)
+        mac_lo, mac_hi = _mac(lo.states([klo]), V)[0], _mac(hi.states([khi]), V)[0]
+        best = int(np.argmax(mac_lo + mac_hi))
+        if max(mac_lo[best], mac_hi[best]) < MAC_MATCH:
             return None, None, w
-        score = _mac(lo.V[:, [klo]], m.V)[0] + _mac(hi.V[:, [khi]], m.V)[0]
-        k = int(np.argmax(score))
-        if max(_mac(lo.V[:, [klo]], m.V[:, [k]])[0, 0], _mac(hi.V[:, [khi]], m.V[:, [k]])[0, 0]) < MAC_MATCH:
-            return None, None, w
+        k = int(idx[best])
         g = float(m.g[k])
         if g == 0.0:
             return m, k
