@@ -32,7 +32,7 @@ from .bodies.ffr import LinearFormBody
 from .drivers.base import TWO_PI
 from .dynamics import make_data
 from .errors import ModelError
-from .model import build_model
+from .prepare import prepare
 from .scenario.spec import FRAMES, JointType, Scenario
 
 
@@ -60,7 +60,8 @@ class Campbell:
     speeds (n_s,) rad/s; frequencies, growth_rates (n_s, m) rad/s and 1/s, NaN-padded where a speed
     has fewer eigenvalues with Im s ≥ 0 (real pairs count twice); whirl (n_s, m): 'forward',
     'backward' or '' (no bending content / not classified); critical_speeds: rad/s where the 1x line
-    crosses a forward-whirl branch (inertial frame).
+    crosses a whirl branch the unbalance can excite (inertial frame; ``find_critical_speeds``), ``critical``
+    the same as ``CriticalSpeed``s (damping ratio, log decrement, whirl ellipse, too damped to matter or not).
     """
     frame: str
     speeds: np.ndarray
@@ -74,6 +75,8 @@ class Campbell:
     planes: np.ndarray | None = None      # (n_s, m) 'in-plane' | 'out-of-plane' | '' (transverse spin)
     transverse: bool = False              # the spin axis is across a body's x axis: a fan plot
     notes: list = field(default_factory=list)
+    axisymmetry_departure: float | None = None   # the rotor's (``Linearizer.departure``), None if not a rotor
+    critical: list = field(default_factory=list)  # ``CriticalSpeed`` of each of critical_speeds: damping, whirl
 
     def to_json(self) -> dict:
         cols = {"frequencies_rad_s": self.frequencies, "growth_rates_1_s": self.growth_rates,
@@ -86,7 +89,8 @@ class Campbell:
             conv = float if X.dtype.kind == "f" else str
             out[key] = [[conv(x) for x in row[k]] for row, k in zip(X, ok)]
         out.update({"critical_speeds_rad_s": [float(c) for c in self.critical_speeds], "joint": self.joint,
-                    "notes": list(self.notes)})
+                    "notes": list(self.notes), "axisymmetry_departure": self.axisymmetry_departure,
+                    "critical_speeds": [c.to_json() for c in self.critical]})
         return out
 
 
@@ -94,7 +98,7 @@ class Linearizer:
     """Steady-spin linearisation of a scenario (model part: the System and the frozen drivers)."""
 
     def __init__(self, scenario: Scenario, *, joint: str | None = None):
-        self.model = model = build_model(scenario)
+        self.model = model = prepare(scenario)[0]  # the model every verb uses: bound (free lengths) and frozen
         self.data = make_data(model)
         free = [n for n, j in model.joints.items() if j.free]
         if free or not model.fast_prescribed:
@@ -208,6 +212,11 @@ class Linearizer:
     """Largest relative departure of a spinning rotor's matrices from axisymmetry that is taken as its
     unbalance (and averaged out of the matrices, the forcing kept); beyond it the rotor is not axisymmetric."""
 
+    AXISYMMETRY_ROUNDOFF = 1e-13
+    """A departure at or below this (relative) is the round-off of assembling an axisymmetric rotor's matrices
+    (at most 2e-16 on the shipped rotors): the matrices are used as they are. Above it, up to
+    ``UNBALANCE_LIMIT``, they are averaged over the turn and the departure is reported in ``notes``."""
+
     def _turn_average(self, X: np.ndarray) -> np.ndarray:
         """The axisymmetric part of X: its average over the four quarter turns about the spin axis (each y/z
         pair turned, the other coordinates left)."""
@@ -218,23 +227,35 @@ class Linearizer:
             out += Rk @ X @ Rk.T
         return 0.25 * out
 
+    def departure(self, X: np.ndarray) -> float:
+        """The relative departure of X from axisymmetry about the spin axis: max |X − (its turn average)| /
+        max |X| (0 for X = 0). The one measure behind averaging (``_balanced``) and refusing (``_axisymmetry``)."""
+        scale = float(np.abs(X).max(initial=0.0))
+        return float(np.abs(X - self._turn_average(X)).max()) / scale if scale > 0 else 0.0
+
     def _balanced(self) -> bool:
-        """Whether to average the bodies' matrices over the turn: a rotor spinning about its x axis whose y/z
-        pairs are axisymmetric but for a small departure (below ``UNBALANCE_LIMIT``, relative): an unbalance,
-        which classical rotordynamics keeps as forcing only. Says so in ``notes``."""
+        """Whether to average the bodies' matrices over the turn, by their departure from axisymmetry
+        (``departure`` of M, C and K at rest and at 100 rad/s, the largest; kept as ``axisymmetry_departure`` and
+        the matrix it is in as ``_departure_in``): a rotor spinning about its x axis whose y/z pairs are
+        axisymmetric but for a departure up to ``UNBALANCE_LIMIT`` has an unbalance, which classical rotordynamics
+        keeps as forcing only. Averaged (and said so in ``notes``, with the departure) above
+        ``AXISYMMETRY_ROUNDOFF``; beyond ``UNBALANCE_LIMIT`` the rotor is not axisymmetric (``_axisymmetry`` says
+        so, naming the departure)."""
+        self.axisymmetry_departure, self._departure_in = None, ""
         pairs = self._yz_pairs()
         if self._iv is None or self.transverse or not len(pairs) or set(self._bending()) - {int(i) for i in pairs.ravel()}:
             return False
-        worst = 0.0
+        worst, where = 0.0, "mass"
         for w in (0.0, 100.0):
             M, C, K, _ = self._assemble(self.coefficients(w))
-            for X in (M, C, K):
-                scale = np.abs(X).max()
-                if scale > 0:
-                    worst = max(worst, np.abs(X - self._turn_average(X)).max() / scale)
-        if 1e-9 < worst <= self.UNBALANCE_LIMIT:
-            self.notes.add(f"the rotor is not quite axisymmetric (its matrices depart by {worst:.2g}, relative: an "
-                           "unbalance): its modes are those of the balanced rotor, the unbalance is kept as forcing")
+            for name, X in (("mass", M), ("damping", C), ("stiffness", K)):
+                d = self.departure(X)
+                if d > worst:
+                    worst, where = d, name
+        self.axisymmetry_departure, self._departure_in = worst, where
+        if self.AXISYMMETRY_ROUNDOFF < worst <= self.UNBALANCE_LIMIT:
+            self.notes.add(f"the rotor is not quite axisymmetric (its {where} matrix departs by {worst:.2g}, relative: "
+                           "an unbalance): its modes are those of the balanced rotor, the unbalance is kept as forcing")
             return True
         return False
 
@@ -331,28 +352,27 @@ class Linearizer:
         skel.kinematics(pd, self._q.copy(), v, np.zeros(skel.nv))
         return [b for b in self.flex if np.linalg.norm(skel.frame_motion(pd, b.frame)[0][3:]) > 1e-9]
 
-    def _axisymmetry(self, speeds=(0.0,), *, elements: bool = True) -> str:
-        """'' if the linearised rotor is axisymmetric about its spin axis at these speeds: every bending
-        coordinate paired (y, z), M, C and K commuting with the 90° turn (X_zz = X_yy, X_zy = −X_yz, and no
-        coupling of the pairs with the unpaired coordinates, which the turn leaves alone); else what fails."""
+    def _axisymmetry(self, *, elements: bool = True) -> str:
+        """'' if the linearised rotor is axisymmetric about its spin axis: every bending coordinate paired (y, z),
+        the bodies' M, C and K within ``UNBALANCE_LIMIT`` of commuting with the 90° turn (X_zz = X_yy, X_zy = −X_yz,
+        no coupling of the pairs with the unpaired coordinates, which the turn leaves alone; ``_balanced`` averages
+        a smaller departure away) and, with ``elements``, the force elements axisymmetric too (``anisotropic``
+        empty); else what fails, in one line."""
         pairs = self._yz_pairs()
         paired = {int(i) for i in pairs.ravel()}
         for i in sorted(self._bending() - paired):
             return ("the inertial frame needs an axisymmetric rotor: bending in both y and z "
                     f"(coordinate {self.names[i]!r} has no partner)")
-        iy, iz = pairs[:, 0], pairs[:, 1]
-        yz = np.r_[iy, iz]
-        other = np.array(sorted(set(range(self.n)) - paired), int)
-        for w in speeds:
-            lm = self.linear_model(w) if elements else self.rotor_model(w)
-            for name, X in (("mass", lm.M), ("stiffness", lm.K), ("damping", lm.C)):
-                tol = 1e-9 * (np.abs(X).max() or 1.0)
-                if (np.abs(X[np.ix_(iz, iz)] - X[np.ix_(iy, iy)]).max(initial=0.0) > tol
-                        or np.abs(X[np.ix_(iz, iy)] + X[np.ix_(iy, iz)]).max(initial=0.0) > tol
-                        or np.abs(X[np.ix_(other, yz)]).max(initial=0.0) > tol
-                        or np.abs(X[np.ix_(yz, other)]).max(initial=0.0) > tol):
-                    return (f"the inertial frame needs an axisymmetric rotor; the {name} matrix is not "
-                            "invariant under a 90 degree turn about the spin axis")
+        if not len(pairs):
+            return ""                          # nothing bends: the turn leaves every coordinate alone
+        d = self.axisymmetry_departure
+        if d is None or d > self.UNBALANCE_LIMIT:
+            found = (" from it" if d is None else f" by {d:.2g} (relative), more than the {self.UNBALANCE_LIMIT:g} "
+                     "taken as an unbalance")
+            return (f"the inertial frame needs an axisymmetric rotor; the {self._departure_in or 'mass'} matrix is not "
+                    f"invariant under a 90 degree turn about the spin axis: it departs{found}")
+        if elements and self.anisotropic:
+            return self.anisotropic
         return ""
 
     def check_axisymmetric(self) -> None:
@@ -472,7 +492,7 @@ class Linearizer:
         a test speed (``_axisymmetry``), else None. Then ζ = q_y + i q_z obeys M_c ζ̈ + C_c ζ̇ + K_c ζ = 0 with
         X_c = X_yy − i X_yz."""
         pairs = self._yz_pairs()
-        if self._iv is None or self.transverse or not len(pairs) or self._axisymmetry((0.0, 100.0)):
+        if self._iv is None or self.transverse or not len(pairs) or self._axisymmetry():
             return None
         iy, iz = pairs[:, 0], pairs[:, 1]
         other = np.array(sorted(set(range(self.n)) - {int(i) for i in pairs.ravel()}), int)
@@ -743,6 +763,20 @@ class Linearizer:
         return self._eigen_vectors(("general", float(speed)), self.linear_model, speed, labels)
 
 
+def _speeds(spec) -> np.ndarray:
+    """Speeds (rad/s, 1-D) from what ``modes`` and ``unbalance_response`` take: numbers (rad/s, an array or a list),
+    or a spec string ('0:25000:51 rpm', '0, 2250 rpm') or a list of quantities ([0, '2250 rpm']); bad specs are
+    ``ModelError`` in one line."""
+    from .units import speeds_to_si
+    if isinstance(spec, (str, list, tuple)) and not (isinstance(spec, (list, tuple))
+                                                      and all(isinstance(x, (int, float)) for x in spec)):
+        try:
+            spec = speeds_to_si(list(spec) if isinstance(spec, tuple) else spec)
+        except ValueError as exc:
+            raise ModelError(f"speeds: {exc}") from None
+    return np.atleast_1d(np.asarray(spec, float))
+
+
 def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: str | None = None,
           label: str = "") -> Campbell:
     """Campbell data of a scenario: frequencies (rad/s) and growth rates (1/s) at each speed.
@@ -751,7 +785,6 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
     scenario's ``modes.speeds``. frame: 'body' or 'inertial' (default: the scenario's ``modes.frame``,
     else 'body').
     """
-    from .units import speeds_to_si
     if frame is None:
         frame = scenario.modes.frame if scenario.modes else "body"
     if frame not in FRAMES:
@@ -764,10 +797,7 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
         speeds = np.zeros(1)                            # nothing spins: the frequencies at rest
     elif speeds is None:
         speeds = np.asarray(scenario.modes.speeds, float)
-    elif isinstance(speeds, (str, list, tuple)) and not (isinstance(speeds, (list, tuple))
-                                                          and all(isinstance(x, (int, float)) for x in speeds)):
-        speeds = speeds_to_si(speeds)
-    speeds = np.atleast_1d(np.asarray(speeds, float))
+    speeds = _speeds(speeds)
     if frame == "inertial":
         lin.check_axisymmetric()
     elif lin.anisotropic:
@@ -805,8 +835,12 @@ def modes(scenario: Scenario, speeds=None, frame: str | None = None, *, joint: s
 
 def _campbell(lin, frame, speeds, F, G, Wh, kinds, planes, label) -> Campbell:
     camp = Campbell(frame, speeds, F, G, Wh, joint=lin.joint or "", label=label, kinds=kinds, planes=planes,
-                    transverse=lin.transverse, notes=sorted(lin.notes))
-    camp.critical_speeds = critical_speeds(lin, speeds) if lin._yz_pairs().size and not lin.transverse else []
+                    transverse=lin.transverse, notes=sorted(lin.notes),
+                    axisymmetry_departure=lin.axisymmetry_departure)
+    if lin._yz_pairs().size and not lin.transverse:
+        camp.critical, notes = find_critical_speeds(lin, speeds)
+        camp.critical_speeds = [c.speed for c in camp.critical]
+        camp.notes = camp.notes + notes
     return camp
 
 
@@ -827,91 +861,392 @@ def _row(lin: Linearizer, w: float, frame: str):
     return f[order], s.real[order], labels, kinds[order], planes[order]
 
 
-def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
-    """Speeds (rad/s) where the 1x line crosses a forward-whirl branch in the inertial frame,
-    by sign changes of (k-th forward frequency − speed) on the grid refined by bisection."""
+# ---------------------------------------------------------------------------------------- critical speeds
+EXCITABLE_FORWARD_PART = 0.01
+"""A 1x crossing is a critical speed when the unbalance can excite the mode: the forward circular part of its
+whirl, R_f / (R_f + R_b), at least this. The unbalance is a forward circular force (it turns with the rotor), which
+a mode takes through its forward part: a backward whirl of an axisymmetric rotor has none (0 to round-off) and is
+never excited; on anisotropic supports every whirl is an ellipse with both parts, a nearly linear one about half
+and half, and 1 % of forward part already gives a visible peak in a lightly damped unbalance response."""
+
+NEARLY_LINEAR = 0.1
+"""A whirl whose ellipse has a minor/major axis ratio below this is nearly linear (a line rather than a turn:
+its direction, forward or backward, is then a small difference of two nearly equal parts)."""
+
+TOO_DAMPED = 0.2
+"""Damping ratio above which a critical speed is too damped to matter: API 684's amplification factor
+AF ≈ 1/(2ζ) below 2.5 (API 617/684 call such a mode critically damped and ask no separation margin from it);
+the response passes such a speed with at most 2.5 times the static deflection of its unbalance."""
+
+MAC_MATCH = 0.8
+"""Smallest modal assurance criterion |aᴴb|² with which a mode at one speed continues a branch at the next (the
+modes' unit state vectors [x; λx/|λ|]); below it the speed step is halved (``MAX_HALVING`` times at most)."""
+
+MAX_HALVING = 6
+
+NEAR_STEPS = 2.0
+"""A grid step is followed mode by mode (eigenvectors, MAC) where the count of modes above the 1x line changes or a
+mode is within this many steps of the line at either end: a branch crossing the line within the step is that close
+at its ends, Im λ − Ω changing at most twice as fast as the speed (a backward whirl falls no faster than the speed
+rises, dω/dΩ ≥ −1; a forward one climbs at most J_p/J_d ≤ 2 times as fast)."""
+
+
+@dataclass(frozen=True)
+class CriticalSpeed:
+    """A critical speed: where the 1x line crosses a whirl branch the unbalance can excite (inertial frame),
+    with the mode's eigenvalue λ = growth_rate + i·speed there.
+
+    speed (rad/s); growth_rate Re λ (1/s); damping_ratio ζ = −Re λ / |λ|; log_decrement δ = −2π Re λ / Im λ;
+    direction 'forward' or 'backward' (the sense of the whirl ellipse: R_f > R_b or not, the forward and backward
+    circular radii of the whirl, summed in quadrature over the mode's y/z pairs); ellipticity the ellipse's
+    minor/major axis ratio |R_f − R_b| / (R_f + R_b) (1 circular, 0 a line); forward_part R_f / (R_f + R_b);
+    nearly_linear ellipticity < ``NEARLY_LINEAR``; too_damped ζ > ``TOO_DAMPED`` (amplification factor below 2.5)."""
+    speed: float
+    growth_rate: float
+    damping_ratio: float
+    log_decrement: float
+    direction: str
+    ellipticity: float
+    forward_part: float
+
+    @property
+    def amplification_factor(self) -> float:
+        """API 684's AF ≈ 1/(2ζ) (inf for an undamped or unstable mode)."""
+        return 1.0 / (2.0 * self.damping_ratio) if self.damping_ratio > 0 else float("inf")
+
+    @property
+    def nearly_linear(self) -> bool:
+        return self.ellipticity < NEARLY_LINEAR
+
+    @property
+    def too_damped(self) -> bool:
+        return self.damping_ratio > TOO_DAMPED
+
+    @property
+    def label(self) -> str:
+        """'forward', 'backward', 'forward, nearly linear', ... and ', too damped to matter'."""
+        return (self.direction + (", nearly linear" if self.nearly_linear else "")
+                + (", too damped to matter" if self.too_damped else ""))
+
+    def to_json(self) -> dict:
+        af = self.amplification_factor
+        return {"speed_rad_s": self.speed, "speed_rpm": self.speed * 60.0 / TWO_PI, "growth_rate_1_s": self.growth_rate,
+                "damping_ratio": self.damping_ratio, "log_decrement": self.log_decrement,
+                "amplification_factor": af if np.isfinite(af) else None, "direction": self.direction,
+                "ellipticity": self.ellipticity, "forward_part": self.forward_part,
+                "nearly_linear": self.nearly_linear, "too_damped": self.too_damped}
+
+
+class _Modes:
+    """The whirling modes at one speed (inertial frame): eigenvalues lam (m,) and, formed for the modes asked, their
+    eigenvectors' coordinate part x (``vectors(idx) -> (n, len(idx))``), the unit state vectors [x; λx/|λ|] the MAC
+    compares (``states``) and the forward and backward whirl radii (``radii``): in a complex whirl coordinate (``pairs``
+    None: x per pair is ζ = q_y + i q_z, a circular whirl, R_f = |x| where Im λ > 0, R_b = |x| where Im λ < 0) or from
+    the y/z pairs (iy, iz) of real coordinates (per pair R_f = |Y + iZ| / 2, R_b = |Y − iZ| / 2 for y = Re(Y e^{iωt}),
+    z = Re(Z e^{iωt}), summed in quadrature over the pairs: R_f > R_b exactly where ``_whirl_sense`` says forward,
+    R_f² − R_b² = −Σ Im(conj(Y) Z))."""
+
+    def __init__(self, speed: float, lam: np.ndarray, vectors, pairs=None):
+        self.speed, self.lam = float(speed), lam
+        self.g = lam.imag - self.speed               # Im λ − Ω: zero on the 1x line
+        self._vectors, self._pairs, self._x = vectors, pairs, {}
+
+    def near(self, h: float) -> np.ndarray:
+        """Indices of the modes within h (rad/s) of the 1x line."""
+        return np.flatnonzero(np.abs(self.g) <= h)
+
+    def x(self, idx) -> np.ndarray:
+        todo = [int(k) for k in idx if int(k) not in self._x]
+        if todo:
+            for k, col in zip(todo, self._vectors(np.array(todo, int)).T):
+                self._x[k] = col
+        return np.stack([self._x[int(k)] for k in idx], axis=1)
+
+    def states(self, idx) -> np.ndarray:
+        """[x; (λ/|λ|) x] per mode, of unit length (the velocity's phase tells a mode with eigenvalue λ from one with
+        the same shape and another λ, e.g. ±iω of a whirl pair at rest)."""
+        x, lam = self.x(idx), self.lam[np.asarray(idx, int)]
+        a = np.abs(lam)
+        ph = np.where(a > 0, lam / np.where(a > 0, a, 1.0), 0.0)
+        V = np.concatenate([x, x * ph[None, :]], axis=0)
+        n = np.linalg.norm(V, axis=0)
+        return V / np.where(n > 0, n, 1.0)
+
+    def radii(self, k: int) -> tuple[float, float]:
+        """(R_f, R_b) of mode k."""
+        x = self.x([k])[:, 0]
+        if self._pairs is None:
+            r = float(np.linalg.norm(x))
+            return (r, 0.0) if self.lam[k].imag > 0 else (0.0, r)
+        iy, iz = self._pairs
+        return 0.5 * float(np.linalg.norm(x[iy] + 1j * x[iz])), 0.5 * float(np.linalg.norm(x[iy] - 1j * x[iz]))
+
+
+def _mac(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """|aᴴb|² of the unit columns of A and B."""
+    return np.abs(A.conj().T @ B) ** 2
+
+
+def _inverse_iteration(A: np.ndarray, lams: np.ndarray) -> np.ndarray:
+    """Eigenvectors (columns) of A for its eigenvalues lams: two steps of inverse iteration each, shifted 1e-10 (relative)
+    off the eigenvalue (LU of A − σI once per eigenvalue; the error of the vector is the shift over the gap to the next
+    eigenvalue)."""
+    import scipy.linalg
+    n = len(A)
+    rng = np.random.default_rng(20260)
+    b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    out = np.empty((n, len(lams)), complex)
+    eye = np.eye(n)
+    for k, lam in enumerate(lams):
+        sigma = lam + 1e-10 * (abs(lam) + 1.0) * (1.0 + 1.0j)
+        lu = scipy.linalg.lu_factor(A - sigma * eye, check_finite=False)
+        y = b
+        for _ in range(2):
+            y = scipy.linalg.lu_solve(lu, y, check_finite=False)
+            y = y / np.linalg.norm(y)
+        out[:, k] = y
+    return out
+
+
+def _complex_state(lin, w: float) -> np.ndarray:
+    """The first-order state matrix of the complex whirl block (``_complex_split``) at speed w (body frame)."""
+    blocks = lin._state_poly
+    if blocks is not None:
+        A0, A1, A2 = blocks[0]
+        return A0 + w * (A1 + w * A2)
+    lm = lin.linear_model(float(w))
+    M, C, K = (lin._whirl_block(Y) for Y in (lm.M, lm.C, lm.K))
+    n = len(M)
+    A = np.zeros((2 * n, 2 * n), complex)
+    A[:n, n:] = np.eye(n)
+    A[n:] = -np.linalg.solve(M, np.concatenate([K, C], axis=1))
+    return A
+
+
+def _modes_complex(lin, w: float) -> _Modes:
+    """``_Modes`` of an axisymmetric rotor from its complex whirl block: ζ = q_y + i q_z ∝ e^{st}, in the non-rotating
+    frame λ = s + iΩ, a circular whirl, forward where Im λ > 0. The eigenvalues from ``prefetch``'s batch where it holds
+    the speed, else eigvals; eigenvectors only for the modes asked (inverse iteration)."""
+    w = float(w)
+    k = lin._batch_index.get(w) if lin._batch is not None else None
+    A = None
+    if k is not None:
+        sc = lin._batch[1][k]
+    else:
+        A = _complex_state(lin, w)
+        sc = np.linalg.eigvals(A)
+    state = {"A": A}
+
+    def vectors(idx):
+        if state["A"] is None:
+            state["A"] = _complex_state(lin, w)
+        return _inverse_iteration(state["A"], sc[idx])[:len(sc) // 2]
+
+    return _Modes(w, sc + 1j * w, vectors)
+
+
+def _modes_fixed(lin, w: float) -> _Modes:
+    """``_Modes`` of the non-rotating-frame model (anisotropic bearings): the oscillating bending modes (Im λ > 0, one of
+    each conjugate pair; real eigenvalues do not whirl) with the eigenvectors of ``eigen_fixed`` (cached)."""
+    w = float(w)
+    lin.eigen_fixed(w)
+    s, X, _, _, bending = lin._solved[("fixed", w)]
+    keep = (s.imag > 0) & bending
+    x = X[:lin.n, keep]
+    pairs = lin._yz_pairs()
+    return _Modes(w, s[keep], lambda idx: x[:, idx], (pairs[:, 0], pairs[:, 1]))
+
+
+def _grid_summary(lin, grid: np.ndarray, at) -> tuple[np.ndarray, np.ndarray]:
+    """Per grid speed: the number of modes above the 1x line and the smallest |Im λ − Ω| (rad/s), from ``prefetch``'s
+    batch at once where it holds every speed (an axisymmetric rotor), else speed by speed (``at``)."""
+    batch = lin._batch
+    if not lin.anisotropic and batch is not None and all(float(w) in lin._batch_index for w in grid):
+        G = batch[1][[lin._batch_index[float(w)] for w in grid]].imag    # Im λ − Ω = Im s (body frame)
+        return (G > 0).sum(axis=1), np.abs(G).min(axis=1, initial=np.inf)
+    above, nearest = np.empty(len(grid), int), np.empty(len(grid))
+    for k, w in enumerate(grid):
+        g = at(w).g
+        above[k], nearest[k] = int((g > 0).sum()), np.abs(g).min(initial=np.inf)
+    return above, nearest
+
+
+def _critical(m: _Modes, k: int) -> CriticalSpeed:
+    lam = m.lam[k]
+    rf, rb = m.radii(k)
+    tot = rf + rb if rf + rb > 0 else 1.0
+    return CriticalSpeed(speed=m.speed, growth_rate=float(lam.real),
+                         damping_ratio=float(-lam.real / abs(lam)) if abs(lam) > 0 else 0.0,
+                         log_decrement=float(-TWO_PI * lam.real / lam.imag),
+                         direction="forward" if rf >= rb else "backward", ellipticity=abs(rf - rb) / tot,
+                         forward_part=rf / tot)
+
+
+def find_critical_speeds(lin: Linearizer, speeds: np.ndarray) -> tuple[list[CriticalSpeed], list[str]]:
+    """The critical speeds (``CriticalSpeed``, by speed) within the speed range of ``speeds`` and notes on what was
+    left out. Along the grid of the (positive) speeds each whirl branch is followed by eigenvector continuity: over a
+    step the modes near the 1x line at one end (within ``NEAR_STEPS`` steps) are assigned to those at the other by the
+    largest MAC (``MAC_MATCH`` at least, the step halved up to ``MAX_HALVING`` times where it is not reached), never by
+    their sorted order, which shifts wherever a real (overdamped) pair turns complex. Only steps where the count of
+    modes above the line changes or a mode is that near it are followed. Where a branch's Im λ − Ω changes sign the
+    crossing is refined on that branch (false position, the mode followed by MAC; bisection on the count above the
+    line where shapes cannot be followed) to 1e-10 of the speed and checked against the eigenvalues there
+    (|Im λ − Ω| ≤ 1e-8 Ω); it is a critical speed if the unbalance can excite the mode (``EXCITABLE_FORWARD_PART``).
+    Each gets its damping ratio, log decrement and whirl ellipse; ``too_damped`` ones (ζ > ``TOO_DAMPED``) are listed
+    and flagged."""
+    notes: list[str] = []
     try:
         lin.check_axisymmetric()
-    except ModelError:
-        return []
+    except ModelError as exc:
+        return [], [f"critical speeds not searched: {exc}"]
+    make = _modes_fixed if lin.anisotropic else _modes_complex
+    grid = np.unique(np.asarray(speeds, float))
+    if np.any(grid < 0):
+        notes.append("critical speeds searched over the positive speeds only")
+    grid = grid[grid >= 0]
+    if len(grid) < 2:
+        return [], notes
+    cache: dict[float, _Modes] = {}
 
-    fixed = bool(lin.anisotropic)
+    def at(w: float) -> _Modes:
+        w = float(w)
+        if w not in cache:
+            cache[w] = make(lin, w)
+        return cache[w]
 
-    def forward(w):
-        if fixed:                  # every bending branch; the backward ones are dropped at the crossing
-            s, sigma, bending = lin.eigen_fixed(float(w))
-            keep = (s.imag >= 0) & bending
-            return np.sort(np.abs(s.imag[keep]))
-        s, sigma, bending = lin.eigen(float(w))
-        keep = (s.imag >= 0) & bending
-        f = np.abs(sigma[keep] * np.abs(s.imag[keep]) + w)
-        fw = np.sign(sigma[keep] * np.abs(s.imag[keep]) + w) > 0
-        return np.sort(f[fw])
+    candidates = []
 
-    out = []
-    if len(speeds) < 2:
-        return out
-    speeds = np.where(speeds == 0.0, 1e-9 * max(float(np.abs(speeds).max()), 1.0), speeds)
-    batch = None if fixed else lin.eigen_batch(speeds)
-    if batch is None:
-        grid = [forward(w) - w for w in speeds]
-    else:                                  # ``forward`` of every grid speed at once
-        s, sigma, bending = batch
-        a, w = np.abs(s.imag), speeds[:, None]
-        f = np.where((s.imag >= 0) & bending & (np.sign(sigma * a + w) > 0), np.abs(sigma * a + w), np.inf)
-        f.sort(axis=1)
-        count = np.isfinite(f).sum(axis=1)
-        grid = [f[i, :count[i]] - speeds[i] for i in range(len(speeds))]
-    k_max = min(len(g) for g in grid)
-    for k in range(k_max):
-        for i in range(len(speeds) - 1):
-            a, b = grid[i][k], grid[i + 1][k]
-            if a == 0:
-                out.append(float(speeds[i]))
-            elif a * b < 0:
-                lo, hi = float(speeds[i]), float(speeds[i + 1])
-                out.append(_root(lambda w: _branch(forward(w), k) - w, lo, hi, a))
-    if fixed:                      # anisotropic bearings: a split pair gives two critical speeds, unless backward
-        kept = []
-        for c in out:
-            s, sigma, bending = lin.eigen_fixed(c)
-            i = int(np.argmin(np.where((s.imag >= 0) & bending, np.abs(np.abs(s.imag) - c), np.inf)))
-            if sigma[i] >= 0:
-                kept.append(c)
-        out = kept
-    return sorted(set(round(c, 9) for c in out))
+    def interval(a: _Modes, b: _Modes, depth: int):
+        from scipy.optimize import linear_sum_assignment
+        h = NEAR_STEPS * (b.speed - a.speed)
+        ia, ib = a.near(h), b.near(h)
+        changed = int((a.g > 0).sum()) != int((b.g > 0).sum())
+        if not len(ia) or not len(ib):
+            if changed:                # a branch steeper than NEAR_STEPS allows: found by its count
+                candidates.append(_bisect_count(at, a, b))
+            return
+        mac = _mac(a.states(ia), b.states(ib))
+        rows, cols = linear_sum_assignment(-mac)
+        poor = any(mac[r, c] < MAC_MATCH for r, c in zip(rows, cols))
+        if poor and depth < MAX_HALVING:
+            mid = at(0.5 * (a.speed + b.speed))
+            interval(a, mid, depth + 1)
+            interval(mid, b, depth + 1)
+            return
+        unfollowed, crossed = False, 0
+        for r, c in zip(rows, cols):
+            i, j = int(ia[r]), int(ib[c])
+            ga, gb = a.g[i], b.g[j]
+            if ga == 0.0 and a.lam.imag[i] > 0:
+                candidates.append((a, i))
+            elif ga * gb < 0:
+                crossed += 1
+                if mac[r, c] < MAC_MATCH:
+                    unfollowed = True
+                else:
+                    candidates.append(_refine(at, a, i, b, j))
+        if unfollowed or (changed and not crossed):     # shapes too fast to follow (near a pair turning complex)
+            candidates.append(_bisect_count(at, a, b))
+
+    # the steps followed mode by mode: where the count of modes above the 1x line changes (each crossing changes it
+    # by one; real pairs turning complex do so at Im λ = 0, below the line) or a mode is within NEAR_STEPS steps of
+    # the line at either end (a crossing within the step, or two opposite ones)
+    above, nearest = _grid_summary(lin, grid, at)
+    h = NEAR_STEPS * np.diff(grid)
+    for k in np.flatnonzero((above[:-1] != above[1:]) | (nearest[:-1] <= h) | (nearest[1:] <= h)):
+        interval(at(grid[k]), at(grid[k + 1]), 0)
+    found, weak, lost = [], [], []
+    for cand in candidates:
+        if cand[0] is None:
+            lost.append(cand[2])
+            continue
+        m, k = cand[:2]
+        if abs(m.g[k]) > 1e-8 * max(m.speed, 1.0) or m.lam.imag[k] <= 0:
+            lost.append(m.speed)
+            continue
+        c = _critical(m, k)
+        if c.forward_part < EXCITABLE_FORWARD_PART:
+            weak.append(c.speed)
+            continue
+        if not any(abs(c.speed - d.speed) <= 1e-9 * max(c.speed, 1.0) and abs(c.growth_rate - d.growth_rate)
+                   <= 1e-9 * max(abs(c.growth_rate), c.speed) for d in found):
+            found.append(c)
+    if weak:
+        notes.append(f"{len(weak)} crossing(s) of the 1x line by a backward whirl the unbalance cannot excite (forward "
+                     f"part below {EXCITABLE_FORWARD_PART:g}) not listed as critical: at "
+                     + ", ".join(f"{w:.2f}" for w in sorted(weak)) + " rad/s")
+    if lost:
+        notes.append("a whirl branch crossing the 1x line could not be followed through its speed step (its mode "
+                     "changes too fast; refine the speed grid) near " + ", ".join(f"{w:.2f}" for w in sorted(lost))
+                     + " rad/s")
+    return sorted(found, key=lambda c: c.speed), notes
 
 
-def _branch(f, k):
-    """The k-th value of f, or NaN where there are fewer."""
-    return f[k] if len(f) > k else np.nan
-
-
-def _root(g, lo, hi, g_lo):
-    """A root of g in [lo, hi] (g(lo) = g_lo and g(hi) of opposite signs) to 1e-10 relative: Brent's method
-    (a few evaluations), bisection if g turns NaN inside (a branch that ends)."""
-    from scipy.optimize import brentq
-    try:
-        return float(brentq(lambda w: float(g(w)) if np.isfinite(g(w)) else _nan(), lo, hi,
-                            xtol=1e-10 * max(hi, 1.0), rtol=1e-12))
-    except (ValueError, FloatingPointError):
-        pass
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        gm = g(mid)
-        if not np.isfinite(gm):
+def _refine(at, a: _Modes, i: int, b: _Modes, j: int):
+    """(modes at the crossing, index of the mode there) of the branch through mode i at speed a and mode j at b
+    (Im λ − Ω of opposite signs): false position with the Illinois correction, the mode at each new speed the one near
+    the line with the largest MAC to the bracket's ends; (None, None, speed) if it cannot be followed."""
+    lo, hi, klo, khi = a, b, i, j
+    glo, ghi = float(a.g[i]), float(b.g[j])          # the values false position uses (halved by Illinois)
+    side = 0
+    for _ in range(200):
+        if hi.speed - lo.speed <= 1e-10 * max(hi.speed, 1.0):
             break
-        if gm * g_lo > 0:
-            lo, g_lo = mid, gm
+        w = hi.speed - ghi * (hi.speed - lo.speed) / (ghi - glo)
+        if not lo.speed < w < hi.speed:
+            w = 0.5 * (lo.speed + hi.speed)
+        m = at(w)
+        idx = m.near(NEAR_STEPS * (hi.speed - lo.speed))
+        if not len(idx):
+            if not len(m.lam):
+                return None, None, w
+            idx = np.array([int(np.argmin(np.abs(m.g)))])
+        V = m.states(idx)
+        mac_lo, mac_hi = _mac(lo.states([klo]), V)[0], _mac(hi.states([khi]), V)[0]
+        best = int(np.argmax(mac_lo + mac_hi))
+        if max(mac_lo[best], mac_hi[best]) < MAC_MATCH:
+            return None, None, w
+        k = int(idx[best])
+        g = float(m.g[k])
+        if g == 0.0:
+            return m, k
+        if (g < 0) == (float(lo.g[klo]) < 0):
+            lo, klo, glo = m, k, g
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        else:
+            hi, khi, ghi = m, k, g
+            if side == 1:
+                glo *= 0.5
+            side = 1
+    return (lo, klo) if abs(lo.g[klo]) <= abs(hi.g[khi]) else (hi, khi)
+
+
+def _bisect_count(at, a: _Modes, b: _Modes):
+    """(modes, index) of a crossing in [a, b] found without following shapes: bisection on the number of modes above
+    the 1x line, which a crossing changes by one, to 1e-10 of the speed, the crossing mode there the one nearest the
+    line; (None, None, speed) if the number is the same at both ends (the crossings there cancel in the count)."""
+    def above(m):
+        return int((m.g > 0).sum())
+
+    lo, hi = a, b
+    n_lo = above(lo)
+    if n_lo == above(hi):
+        return None, None, 0.5 * (a.speed + b.speed)
+    while hi.speed - lo.speed > 1e-10 * max(hi.speed, 1.0):
+        mid = at(0.5 * (lo.speed + hi.speed))
+        if above(mid) == n_lo:
+            lo = mid
         else:
             hi = mid
-        if hi - lo < 1e-10 * max(hi, 1.0):
-            break
-    return 0.5 * (lo + hi)
+    m = lo if np.min(np.abs(lo.g), initial=np.inf) <= np.min(np.abs(hi.g), initial=np.inf) else hi
+    return (m, int(np.argmin(np.abs(m.g)))) if len(m.lam) else (None, None, m.speed)
 
 
-def _nan():
-    raise FloatingPointError("branch ends")
+def critical_speeds(lin: Linearizer, speeds: np.ndarray) -> list[float]:
+    """The speeds (rad/s) of ``find_critical_speeds``."""
+    return [c.speed for c in find_critical_speeds(lin, speeds)[0]]
 
 
 def rpm(w):
@@ -938,7 +1273,8 @@ class UnbalanceResponse:
 
 def unbalance_response(scenario: Scenario, speeds=None, points=None, *, joint: str | None = None) -> UnbalanceResponse:
     """The unbalance response (``UnbalanceResponse``) of a scenario at its ``outputs.points`` (or ``points``:
-    name -> (body, at)) over ``speeds`` (rad/s or a spec string; default the scenario's ``modes.speeds``).
+    name -> (body, at)) over ``speeds`` (rad/s, or a spec as ``modes`` takes it: '0:4500:46 rpm', '0, 2250 rpm',
+    [0, '2250 rpm']; default the scenario's ``modes.speeds``).
 
     In the non-rotating formulation (``Linearizer.fixed_frame_model``), a force f constant in the body frame
     (the linear form's constant term: the centrifugal force of the unbalance, Ω² times the disks' offset
@@ -946,7 +1282,6 @@ def unbalance_response(scenario: Scenario, speeds=None, points=None, *, joint: s
     (K_ξ − Ω² M + iΩ C_ξ) Ξ = F and U_P = A S_P Ξ (S_P at P, A the body frame's axes when the frames coincide;
     exact for points on the spin axis). Loads along the axis or in torsion are static, not synchronous: left out.
     Valid wherever the inertial frame is (``check_axisymmetric``), anisotropic bearings included."""
-    from .units import speeds_to_si
     joint = joint or (scenario.modes.joint if scenario.modes else None)
     lin = Linearizer(scenario, joint=joint)
     lin.check_axisymmetric()
@@ -954,9 +1289,7 @@ def unbalance_response(scenario: Scenario, speeds=None, points=None, *, joint: s
         if scenario.modes is None or scenario.modes.speeds is None:
             raise ModelError("unbalance response: no speeds given (use --speeds or the scenario's modes.speeds)")
         speeds = np.asarray(scenario.modes.speeds, float)
-    elif isinstance(speeds, str):
-        speeds = speeds_to_si(speeds)
-    speeds = np.atleast_1d(np.asarray(speeds, float))
+    speeds = _speeds(speeds)
     if points is None:
         points = {k: (p.body, p.at) for k, p in scenario.outputs.points.items()}
     if not points:
