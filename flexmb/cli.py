@@ -1,9 +1,14 @@
 """The ``flexmb`` command line: ``run``, ``check``, ``view``, ``modes``.
 
 Exit codes: 0 success; 2 bad input (``ScenarioError``/``ModelError`` or a usage error), one line
-per problem; 3 the simulation failed (partial results kept in ``results.partial.h5``); 1 anything
-else; 130 interrupted (Ctrl-C; what the integration reached is kept in ``results.partial.h5``
-with status 'interrupted'). No traceback is printed unless ``--debug``.
+per problem, and files flexmb cannot use (``flexmb.files.FileError``: an ``--out`` it cannot write or
+without room for the results, checked before the run; a write that failed after it, the results then
+kept in a rescue folder that is named; a results file that cannot be read); 3 the simulation failed
+(partial results kept in ``results.partial.h5``); 1 anything else; interrupted: 130 for Ctrl-C
+(SIGINT), 143 for SIGTERM, 129 for SIGHUP (128 + the signal's number, the shell's convention), each
+handled alike: what the integration reached is kept in ``results.partial.h5`` with status
+'interrupted' and an earlier run's ``results.h5`` is left as it was. No traceback is printed unless
+``--debug``.
 
 The scenario loader and the engine are reached through :func:`load_scenario` and
 :func:`run_simulation` below, looked up at call time (so tests can monkeypatch them).
@@ -13,14 +18,60 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
 from . import __version__
 from .errors import ModelError, ScenarioError, SimulationFailed
+from .files import FileError, WriteFailed
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_SIMULATION, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+OUTPUT_MARGIN_BYTES = 4 << 20
+"""Room asked for beyond the histories' estimate: the animation page (meshcat's viewer, 0.85 MB, and the scene)
+and the plots."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where Ctrl-C raises ``KeyboardInterrupt`` so that it is handled alike
+    (the integrators keep what they reached); ``signum`` is the signal."""
+
+    def __init__(self, signum: int):
+        self.signum = signum
+        super().__init__(f"terminated by {signal.Signals(signum).name}")
+
+
+_received: list[int] = []          # the terminating signals received during this command
+
+
+def _on_terminate(signum, frame):
+    _received.append(signum)
+    raise Terminated(signum)
+
+
+@contextlib.contextmanager
+def _terminate_like_interrupt():
+    """SIGTERM and SIGHUP raise ``Terminated`` inside the block (main thread only; restored after)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+    try:
+        for name in ("SIGTERM", "SIGHUP"):
+            if hasattr(signal, name):
+                sig = getattr(signal, name)
+                previous[sig] = signal.signal(sig, _on_terminate)
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _interrupt_code() -> int:
+    """130 after Ctrl-C, 128 + the signal's number after SIGTERM (143) or SIGHUP (129)."""
+    return 128 + _received[-1] if _received else EXIT_INTERRUPTED
 
 
 # ---------------------------------------------------------------------------- seams
@@ -52,6 +103,18 @@ def _positive(text: str) -> float:
     if not (value > 0 and value != float("inf")):
         raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
     return value
+
+
+def _host(text: str) -> str:
+    """An IP address (or 'localhost') for ``view --host``."""
+    import ipaddress
+    if text == "localhost":
+        return "127.0.0.1"
+    try:
+        return str(ipaddress.ip_address(text))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an IP address (e.g. 127.0.0.1, 0.0.0.0 or ::1), "
+                                         f"got {text!r}") from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -103,10 +166,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_debug(check)
 
     view = verbs.add_parser("view", help="play a run in a meshcat server on this machine",
-                            description="Start a meshcat server on localhost, print its URL and "
-                                        "play the run's results there until Ctrl-C.")
+                            description="Start a meshcat server on localhost (127.0.0.1: only this machine "
+                                        "can reach it), print its URL and play the run's results there until "
+                                        "Ctrl-C.")
     view.add_argument("dir", metavar="DIR", type=Path,
                       help="run directory (with results.h5, or results.partial.h5)")
+    view.add_argument("--host", default="127.0.0.1", metavar="ADDRESS", type=_host,
+                      help="the address the viewer's web server listens on (default 127.0.0.1, this machine "
+                           "only; e.g. 0.0.0.0 makes it reachable from the network, with a warning)")
     add_animation_options(view)
     add_debug(view)
 
@@ -126,11 +193,19 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:          # argparse: usage errors exit 2, --help/--version 0
         return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
     handler = {"run": _run, "check": _check, "view": _view, "modes": _modes, "sweep": _sweep}[args.verb]
+    _received.clear()
     try:
-        return handler(args)
-    except KeyboardInterrupt:
-        _err("flexmb: interrupted")
-        return EXIT_INTERRUPTED
+        with _terminate_like_interrupt():
+            code = handler(args)
+        return _interrupt_code() if code == EXIT_INTERRUPTED else code
+    except KeyboardInterrupt as exc:
+        _err(f"flexmb: {exc}" if isinstance(exc, Terminated) else "flexmb: interrupted")
+        return _interrupt_code()
+    except FileError as exc:
+        if getattr(args, "debug", False):
+            raise
+        _err(f"flexmb: {_one_line(str(exc))}")
+        return EXIT_INPUT
     except (ScenarioError, ModelError) as exc:
         if getattr(args, "debug", False):
             raise
@@ -145,7 +220,10 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _err(line: str) -> None:
-    print(line, file=sys.stderr, flush=True)
+    try:
+        print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):      # a terminal gone (SIGHUP) must not turn an exit code into a traceback
+        pass
 
 
 def _seconds(t) -> str:
@@ -181,13 +259,13 @@ def _view(args) -> int:
         _err(f"flexmb view: {run_dir}: no {RESULTS} (or {PARTIAL_RESULTS}) there; "
              f"run 'flexmb run SCENARIO --out {run_dir}' first")
         return EXIT_INPUT
-    results = Results.load(path)
+    results = Results.load(path)          # a file it cannot read: ResultsError, one line naming it (exit 2)
     try:
         scene = build_scene(results, scale=args.scale, slow_motion=args.slow_motion)
     except ValueError as exc:
         _err(f"flexmb view: {path}: {exc}")
         return EXIT_INPUT
-    return serve(scene)
+    return serve(scene, host=args.host)
 
 
 def _modes(args) -> int:
@@ -221,7 +299,11 @@ def _check(args) -> int:
         print(f"OK: {sc.name} {what}: valid")
         print(f"estimated memory: {memory.describe()}; 'flexmb check --build' also builds the model")
         return EXIT_OK
-    _, _, rep, _, method, work = importlib.import_module("flexmb.engine").preflight(sc)
+    model, _, rep, _, method, work = importlib.import_module("flexmb.engine").preflight(sc)
+    for body in getattr(model, "bodies", ()) or ():
+        info = getattr(getattr(body, "shapes", None), "build_info", None)
+        if isinstance(info, dict) and info.get("rebuilt"):
+            _err(f"flexmb: note: body '{getattr(body, 'name', '?')}': {info['rebuilt']}")
     print(f"OK: {sc.name} {what}")
     if rep is not None and rep.position_change + rep.velocity_change > 0:
         print(rep.describe())
@@ -234,10 +316,25 @@ def _run(args) -> int:
 
     sc = load_scenario(args.scenario, list(args.overrides))
     out_dir = args.out if args.out is not None else Path("runs") / sc.name
+    _check_out_dir(sc, out_dir)
     outputs = getattr(sc, "outputs", None)
     plots = bool(getattr(outputs, "plots", True)) and not args.no_plots
     with PlotWorker() if plots else contextlib.nullcontext() as plotter:
         return _run_with(args, sc, out_dir, outputs, plots, plotter)
+
+
+def _check_out_dir(sc, out_dir) -> None:
+    """Before the run spends its time: ``FileError`` (exit 2) if the run directory cannot be written (a write
+    probe) or its file system has clearly less room than the results need (the output histories once, from
+    ``flexmb.budget.memory_estimate``, plus ``OUTPUT_MARGIN_BYTES``)."""
+    from .files import check_writable
+    need = None
+    try:
+        budget = importlib.import_module("flexmb.budget")
+        need = budget.memory_estimate(sc).outputs / budget.COPIES + OUTPUT_MARGIN_BYTES
+    except Exception:  # noqa: BLE001 - the estimate only sizes the check; the run's own check refuses a bad one
+        need = None
+    check_writable(out_dir, need_bytes=need, what="the results")
 
 
 def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
@@ -250,11 +347,15 @@ def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
         _annotate(results, sc)
         if results.status == "interrupted":
             return _interrupted(results, out_dir)
+        _notes(results)
         report: dict = {}
-        files = write_run(
-            results, out_dir, plots=plots,
-            animation=bool(getattr(outputs, "animation", True)) and not args.no_animation,
-            scale=args.scale, slow_motion=args.slow_motion, report=report, plotter=plotter)
+        try:
+            files = write_run(
+                results, out_dir, plots=plots,
+                animation=bool(getattr(outputs, "animation", True)) and not args.no_animation,
+                scale=args.scale, slow_motion=args.slow_motion, report=report, plotter=plotter)
+        except WriteFailed as exc:
+            return _rescued(results, out_dir, exc)
     except SimulationFailed as exc:
         bar.clear()
         _err(f"flexmb: simulation failed at t = {_seconds(exc.t_fail)} s: {_one_line(str(exc))}")
@@ -263,7 +364,11 @@ def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
             partial.status = "failed"
             partial.message = partial.message or _one_line(str(exc))
             _annotate(partial, sc)
-            files = write_partial(partial, out_dir)
+            try:
+                files = write_partial(partial, out_dir)
+            except WriteFailed as failed:
+                _rescued(partial, out_dir, failed, partial=True)
+                return EXIT_SIMULATION
             _err(f"flexmb: what was computed (up to t = {partial.time_reached:.6g} s) is in "
                  f"{files['results']} and {files['summary']}; earlier results in {out_dir} "
                  f"were left unchanged")
@@ -272,9 +377,13 @@ def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
         if args.debug:
             raise
         return EXIT_SIMULATION
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         bar.clear()
-        _err(f"flexmb: interrupted; {out_dir} left unchanged")
+        how = str(exc) if isinstance(exc, Terminated) else "interrupted"
+        if getattr(exc, "written", None):          # the signal came while the finished outputs were moved in
+            _err(f"flexmb: {how} after the outputs were written; {out_dir} holds this run, complete")
+        else:
+            _err(f"flexmb: {how}; {out_dir} left unchanged")
         return EXIT_INTERRUPTED
     finally:
         bar.clear()
@@ -286,19 +395,45 @@ def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
 
 
 def _interrupted(results, out_dir) -> int:
-    """Ctrl-C during the integration: keep what was computed as results.partial.h5 (status
-    'interrupted'); an earlier run's results.h5 and summary.json stay as they were."""
+    """Ctrl-C (or SIGTERM, SIGHUP) during the integration: keep what was computed as results.partial.h5
+    (status 'interrupted'); an earlier run's results.h5 and summary.json stay as they were."""
     from .output import write_partial
 
+    how = f"terminated by {signal.Signals(_received[-1]).name}" if _received else "interrupted"
     results.message = results.message or "interrupted by the user"
     if len(results.time) == 0:
-        _err(f"flexmb: interrupted before the first output time; {out_dir} left unchanged")
+        _err(f"flexmb: {how} before the first output time; {out_dir} left unchanged")
         return EXIT_INTERRUPTED
-    files = write_partial(results, out_dir)
-    _err(f"flexmb: interrupted at t = {results.time_reached:.6g} s of {results.t_end:.6g} s; "
+    try:
+        files = write_partial(results, out_dir)
+    except WriteFailed as exc:
+        _rescued(results, out_dir, exc, partial=True)
+        return EXIT_INTERRUPTED
+    _err(f"flexmb: {how} at t = {results.time_reached:.6g} s of {results.t_end:.6g} s; "
          f"what was computed is in {files['results']} and {files['summary']} (status "
          f"'interrupted'); earlier results in {out_dir} were left unchanged")
     return EXIT_INTERRUPTED
+
+
+def _rescued(results, out_dir, exc: WriteFailed, *, partial: bool = False) -> int:
+    """A write into the run directory failed: keep the results in a rescue folder and say where, in one
+    line. Returns exit code 2 (the run directory given cannot hold the results)."""
+    from .output import rescue
+    kept = rescue(results, partial=partial)
+    where = (f"the results are kept in {kept['results']} and {kept['summary']}" if kept is not None else
+             "no other folder could take the results either (tried "
+             + ", ".join(str(p) for p in importlib.import_module("flexmb.files").rescue_folders()) + ")")
+    _err(f"flexmb: {_one_line(str(exc))}; nothing of this run was left in {out_dir} (an earlier run there is "
+         f"as it was); {where}")
+    return EXIT_INPUT
+
+
+def _notes(results) -> None:
+    """Lines about the run's files that are not warnings about the results: a body's cache entry that was
+    damaged and rebuilt (printed even with --quiet)."""
+    for name, info in (results.extra.get("bodies_built") or {}).items():
+        if isinstance(info, dict) and info.get("rebuilt"):
+            _err(f"flexmb: note: body '{name}': {info['rebuilt']}")
 
 
 def _annotate(results, scenario) -> None:
@@ -343,7 +478,8 @@ def format_summary(results, files: dict[str, Path], *, animation=None) -> str:
              f"{how}, wall time {results.wall_time_s:.3g} s"]
     for name, info in (results.extra.get("bodies_built") or {}).items():
         how = (f"loaded from the cache in {info['seconds'] * 1e3:.3g} ms" if info["from_cache"] else
-               f"built in {info['seconds']:.3g} s" + (" (cached for the next runs)" if info.get("cache") else ""))
+               f"built in {info['seconds']:.3g} s" + (" (cached for the next runs)" if info.get("cache") else "")
+               + (" - rebuilt: the cache entry was unusable" if info.get("rebuilt") else ""))
         lines.append(f"body '{name}': {info['dofs']} finite-element degrees of freedom reduced to "
                      f"{info['coordinates']} coordinates, {how}")
     if results.extra.get("consistency_message"):

@@ -9,16 +9,28 @@ replaced as a whole, so plots of an earlier run that this run does not make disa
 
 ``write_partial`` is for a failed simulation: it writes ``results.partial.h5`` and
 ``summary.partial.json`` only, and never touches an earlier run's ``results.h5``/``summary.json``.
+
+Every file is written through ``flexmb.files.atomic_write`` (a temporary name in the same folder, renamed into
+place when complete). The temporary directory is made beside the run directory, or inside it when only the run
+directory itself can be written. The moves into place run with Ctrl-C, SIGTERM and SIGHUP held back (a few
+milliseconds): a signal arriving then is delivered once the directory is whole again. A write that fails (a
+full disk, a read-only file system) raises ``flexmb.files.WriteFailed`` naming the file and the reason, with
+nothing of this run left behind; ``rescue`` then keeps ``results.h5`` and ``summary.json`` in a folder that
+works (``flexmb.files.rescue_folders``).
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
+import signal
 import tempfile
+import threading
+import time
 from pathlib import Path
 
-from .results import atomic_write
+from .files import WriteFailed, atomic_write, os_reason, rescue_folders
 
 RESULTS = "results.h5"
 SUMMARY = "summary.json"
@@ -59,28 +71,80 @@ def write_run(results, out_dir, *, plots: bool, animation: bool, scale: float | 
         the final paths.
     """
     out_dir = Path(out_dir)
-    parent = out_dir.parent
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=parent))
+    current = out_dir
+    deferred: list[int] = []
     try:
+        tmp = _staging_dir(out_dir)
+    except OSError as exc:
+        raise WriteFailed(out_dir, os_reason(exc)) from exc
+    try:
+        current = out_dir / RESULTS
         results.save(tmp / RESULTS)
+        current = out_dir / SUMMARY
         _write_json(results.summary(), tmp / SUMMARY)
         plot_names: list[str] | None = None
         pending = plots and plotter is not None and plotter.submit(tmp / RESULTS, tmp)
         if animation:
             from .viz.animation import write_animation
+            current = out_dir / ANIMATION
             info = write_animation(results, tmp / ANIMATION, scale=scale, slow_motion=slow_motion)
             if report is not None:
                 report["animation"] = info
+        current = out_dir / PLOTS
         if pending:
             plot_names = plotter.collect()
         if plots and plot_names is None:
             from .viz.plots import plot_results
             plot_names = [p.name for p in plot_results(results, tmp)]
-        written = _move_into_place(tmp, out_dir, plot_names or [], animation=animation)
+        current = out_dir
+        with held_signals() as deferred:
+            written = _move_into_place(tmp, out_dir, plot_names or [], animation=animation)
+    except OSError as exc:
+        raise WriteFailed(current, os_reason(exc)) from exc
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    if deferred:                 # Ctrl-C (or SIGTERM) during the moves: delivered now, the directory whole
+        try:
+            signal.raise_signal(deferred[0])
+        except KeyboardInterrupt as exc:
+            exc.written = written
+            raise
     return written
+
+
+def _staging_dir(out_dir: Path) -> Path:
+    """A fresh temporary directory on the run directory's file system: beside it (``.<name>.tmp-XXXX``), or
+    inside it (``.flexmb-tmp-XXXX``) when only the run directory itself can be written."""
+    parent = out_dir.parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        return Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=parent))
+    except OSError:
+        if not out_dir.is_dir():
+            raise
+        return Path(tempfile.mkdtemp(prefix=".flexmb-tmp-", dir=out_dir))
+
+
+HELD_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
+@contextlib.contextmanager
+def held_signals():
+    """Hold back ``HELD_SIGNALS`` inside the block: their handlers are replaced by ones that only note the
+    signal (yielded list); the caller delivers a noted signal after the block (``signal.raise_signal``). Outside
+    the main thread (where handlers cannot be set) nothing is held."""
+    noted: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield noted
+        return
+    previous = {}
+    try:
+        for sig in HELD_SIGNALS:
+            previous[sig] = signal.signal(sig, lambda signum, frame: noted.append(signum))
+        yield noted
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def write_partial(results, out_dir) -> dict[str, Path]:
@@ -90,10 +154,39 @@ def write_partial(results, out_dir) -> dict[str, Path]:
     Returns ``{'results': Path, 'summary': Path}``.
     """
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    h5 = results.save(out_dir / PARTIAL_RESULTS)
-    summary = _write_json(results.summary(), out_dir / PARTIAL_SUMMARY)
+    current = out_dir
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        current = out_dir / PARTIAL_RESULTS
+        h5 = results.save(current)
+        current = out_dir / PARTIAL_SUMMARY
+        summary = _write_json(results.summary(), current)
+    except OSError as exc:
+        raise WriteFailed(current, os_reason(exc)) from exc
     return {"results": h5, "summary": summary}
+
+
+def rescue(results, *, partial: bool = False) -> dict[str, Path] | None:
+    """Keep ``results.h5`` and ``summary.json`` (``results.partial.h5``/``summary.partial.json`` with
+    ``partial``) of a run whose run directory could not be written, in a new folder
+    ``flexmb-rescue-<name>-<time>-XXXX`` of the first of ``flexmb.files.rescue_folders`` that works.
+
+    Returns ``{'results': Path, 'summary': Path}``, or None when no folder worked.
+    """
+    name = "".join(c if c.isalnum() or c in "-_." else "_" for c in str(results.name or "run"))[:60] or "run"
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    h5_name, json_name = (PARTIAL_RESULTS, PARTIAL_SUMMARY) if partial else (RESULTS, SUMMARY)
+    for where in rescue_folders():
+        folder = None
+        try:
+            folder = Path(tempfile.mkdtemp(prefix=f"flexmb-rescue-{name}-{stamp}-", dir=where))
+            h5 = results.save(folder / h5_name)
+            summary = _write_json(results.summary(), folder / json_name)
+            return {"results": h5, "summary": summary}
+        except OSError:
+            if folder is not None:
+                shutil.rmtree(folder, ignore_errors=True)
+    return None
 
 
 def _write_json(data: dict, path: Path) -> Path:

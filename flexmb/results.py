@@ -32,14 +32,17 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .files import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
+
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
+LIBVER = ("v110", "latest")
+"""HDF5 file format of ``results.h5``: 1.10's, whose superblock and object headers (attributes included) carry
+checksums, so that damage shows as an error when read (HDF5 >= 1.10 reads it)."""
 # ``Results.extra`` entries the file keeps (JSON texts in root attributes)
 _EXTRA_KEYS = ("initial_consistency", "constraint_drift", "energy_note", "energy_quadrature_error", "method", "exact_frame",
                "driven_joints", "work_estimate", "bodies_built")
@@ -53,39 +56,6 @@ def _rows(a, n: int) -> np.ndarray:
     if a.size == 0:
         return a.reshape(n, 0)
     return a.reshape(n, -1)
-
-
-def default_file_mode() -> int:
-    """0666 less the process umask: the mode ``open()`` would give a new file."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-def atomic_write(path, write, *, mode: str = "wb") -> Path:
-    """Write a file through ``write(file_object_or_path)`` under a temporary name in the same directory
-    (created if missing), flush it to disk and rename it into place; on any error the temporary file
-    is removed and an existing file at ``path`` is left as it was. ``mode``: 'wb'/'w' (write gets an
-    open file) or 'path' (write gets the temporary path, e.g. for h5py)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
-        os.chmod(tmp, default_file_mode())    # mkstemp makes 0600; a results file is a normal file
-        if mode == "path":
-            write(tmp)
-        else:
-            with open(tmp, mode, **({"encoding": "utf-8"} if "b" not in mode else {})) as f:
-                write(f)
-        with open(tmp, "rb") as fh:            # the data reaches the disk before the rename
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
 
 
 @dataclass
@@ -289,10 +259,20 @@ class Results:
 
         from ._version import __version__
 
+        self._check_names()
+
         def write(tmp):
-            with h5py.File(tmp, "w") as f:
+            with h5py.File(tmp, "w", libver=LIBVER) as f:
                 self._write_h5(f, h5py, __version__)
         return atomic_write(path, write, mode="path")
+
+    def _check_names(self) -> None:
+        """Every name that becomes an HDF5 group is a plain name (``flexmb.files.plain_name``), checked before
+        anything is written: a name with '/' would put its data outside its group."""
+        for what, names in (("body", self.bodies), ("joint", self.joints), ("point", self.points),
+                            ("force element", self.forces), ("constraint", self.constraints)):
+            for name in names:
+                plain_name(name, f"results: {what} name")
 
     def _write_h5(self, f, h5py, version: str) -> None:
         str_dt = h5py.string_dtype()
@@ -313,21 +293,21 @@ class Results:
                 a[key] = json.dumps(self.extra[key])
         time = np.asarray(self.time, dtype=float)
         n = time.shape[0]
-        f.create_dataset("time", data=time)
+        _ds(f, "time", data=time)
 
         def strings(values):
             return np.array([str(v) for v in values], dtype=str_dt)
 
         bodies = f.create_group("bodies", track_order=True)   # keep the given order
         for body_name, b in self.bodies.items():
-            g = bodies.create_group(body_name)
+            g = bodies.create_group(plain_name(body_name, "results: body name"))
             n_f = len(b.names)
             for key in ("q_f", "q_f_dot"):
                 data = np.asarray(getattr(b, key), dtype=float).reshape(n, n_f)
-                d = g.create_dataset(key, data=data)
+                d = _ds(g, key, data=data)
                 d.attrs.create("names", strings(b.names), dtype=str_dt)
-            g.create_dataset("position", data=np.asarray(b.position, dtype=float).reshape(n, 3))
-            g.create_dataset("rotation", data=np.asarray(b.rotation, dtype=float).reshape(n, 3, 3))
+            _ds(g, "position", data=np.asarray(b.position, dtype=float).reshape(n, 3))
+            _ds(g, "rotation", data=np.asarray(b.rotation, dtype=float).reshape(n, 3, 3))
             g.attrs["kind"] = b.kind
             g.attrs["length"] = float(b.length)
             g.attrs.create("coordinate_kinds", strings(b.coordinate_kinds), dtype=str_dt)
@@ -335,19 +315,19 @@ class Results:
             if b.drawing is not None:
                 dr = g.create_group("drawing")
                 for key in ("vertices", "normals", "colors", "shapes"):
-                    dr.create_dataset(key, data=np.asarray(getattr(b.drawing, key), float))
-                dr.create_dataset("faces", data=np.asarray(b.drawing.faces, np.int64))
+                    _ds(dr, key, data=np.asarray(getattr(b.drawing, key), float))
+                _ds(dr, "faces", data=np.asarray(b.drawing.faces, np.int64))
                 dr.attrs["supports"] = json.dumps([[list(map(float, p)), k] for p, k in b.drawing.supports])
                 dr.attrs["size"] = float(b.drawing.size)
         joints = f.create_group("joints", track_order=True)
         joint_types = self.extra.get("joint_types", {}) or {}
         for joint_name, jr in self.joints.items():
-            g = joints.create_group(joint_name)
-            g.create_dataset("q", data=_rows(jr.q, n))
-            g.create_dataset("v", data=_rows(jr.v, n))
+            g = joints.create_group(plain_name(joint_name, "results: joint name"))
+            _ds(g, "q", data=_rows(jr.q, n))
+            _ds(g, "v", data=_rows(jr.v, n))
             if jr.position is not None:
-                g.create_dataset("position", data=np.asarray(jr.position, float).reshape(n, 3))
-                g.create_dataset("rotation", data=np.asarray(jr.rotation, float).reshape(n, 3, 3))
+                _ds(g, "position", data=np.asarray(jr.position, float).reshape(n, 3))
+                _ds(g, "rotation", data=np.asarray(jr.rotation, float).reshape(n, 3, 3))
             jtype = jr.type or joint_types.get(joint_name, "")
             if jtype:
                 g.attrs["type"] = str(jtype)
@@ -357,46 +337,122 @@ class Results:
             g.attrs["child"] = jr.child
             _write_anchors(g, [jr.anchor] if jr.anchor is not None else [])
             if jr.driver_force is not None:
-                g.create_dataset("driver_force", data=np.asarray(jr.driver_force, float).reshape(n))
+                _ds(g, "driver_force", data=np.asarray(jr.driver_force, float).reshape(n))
         pts = f.create_group("points", track_order=True)
         for name, p in self.points.items():
-            g = pts.create_group(name)
-            g.create_dataset("position", data=np.asarray(p.position, float).reshape(n, 3))
-            g.create_dataset("displacement", data=np.asarray(p.displacement, float).reshape(n, 3))
+            g = pts.create_group(plain_name(name, "results: point name"))
+            _ds(g, "position", data=np.asarray(p.position, float).reshape(n, 3))
+            _ds(g, "displacement", data=np.asarray(p.displacement, float).reshape(n, 3))
             g.attrs["body"] = p.body
             g.attrs["at"] = np.asarray(p.at, float)
         fg = f.create_group("forces", track_order=True)
         for name, fr in self.forces.items():
-            g = fg.create_group(name)
-            g.create_dataset("force", data=np.asarray(fr.force, float).reshape(n, 3))
-            g.create_dataset("torque", data=np.asarray(fr.torque, float).reshape(n, 3))
+            g = fg.create_group(plain_name(name, "results: force element name"))
+            _ds(g, "force", data=np.asarray(fr.force, float).reshape(n, 3))
+            _ds(g, "torque", data=np.asarray(fr.torque, float).reshape(n, 3))
             for key in ("point1", "point2"):
                 if getattr(fr, key) is not None:
-                    g.create_dataset(key, data=np.asarray(getattr(fr, key), float).reshape(n, 3))
+                    _ds(g, key, data=np.asarray(getattr(fr, key), float).reshape(n, 3))
             if fr.joint_force is not None:
-                g.create_dataset("joint_force", data=np.asarray(fr.joint_force, float).reshape(n))
+                _ds(g, "joint_force", data=np.asarray(fr.joint_force, float).reshape(n))
             g.attrs["type"] = fr.type
             g.attrs.create("bodies", strings(fr.bodies), dtype=str_dt)
             g.attrs["joint"] = fr.joint
             _write_anchors(g, fr.anchors)
         cg = f.create_group("constraints", track_order=True)
         for name, cr in self.constraints.items():
-            g = cg.create_group(name)
+            g = cg.create_group(plain_name(name, "results: constraint name"))
             for key in ("force", "torque", "point1", "point2"):
-                g.create_dataset(key, data=np.asarray(getattr(cr, key), float).reshape(n, 3))
+                _ds(g, key, data=np.asarray(getattr(cr, key), float).reshape(n, 3))
             g.attrs["type"] = cr.type
             g.attrs.create("bodies", strings(cr.bodies), dtype=str_dt)
             _write_anchors(g, cr.anchors)
         if self.energy is not None:
             eg = f.create_group("energy", track_order=True)
             for key in ENERGY_KEYS:
-                eg.create_dataset(key, data=np.asarray(self.energy[key], float).reshape(n))
+                _ds(eg, key, data=np.asarray(self.energy[key], float).reshape(n))
 
     @classmethod
     def load(cls, path) -> "Results":
-        """Read a ``results.h5`` (or ``results.partial.h5``) written by :meth:`save`."""
-        import h5py
+        """Read a ``results.h5`` (or ``results.partial.h5``) written by :meth:`save`.
 
+        Raises ``flexmb.files.ResultsError`` (one line naming the file: what was expected, what was found) for
+        a missing, empty, truncated, damaged (a checksum that does not match) or foreign file, or one whose
+        histories do not have one row per output time."""
+        path = Path(path)
+        if not path.exists():
+            raise ResultsError(path, "expected a flexmb results file, got no file there")
+        if not path.is_file():
+            raise ResultsError(path, "expected a flexmb results file, got a folder or a special file")
+        size = path.stat().st_size
+        if size == 0:
+            raise ResultsError(path, "expected a flexmb results file (HDF5), got an empty file (0 bytes)")
+        import h5py
+        try:
+            hdf5 = h5py.is_hdf5(str(path))
+        except Exception:  # noqa: BLE001 - an unreadable file is said below
+            hdf5 = False
+        if not hdf5:
+            raise ResultsError(path, f"expected a flexmb results file (HDF5), got a file that is not HDF5 "
+                                     f"({size} bytes; truncated at its start, or another format)")
+        try:
+            with h5py.File(path, "r") as f:
+                if "time" not in f or "flexmb_version" not in f.attrs:
+                    raise ResultsError(path, "expected a results file written by flexmb (a 'time' dataset and "
+                                             "a 'flexmb_version' attribute), got another HDF5 file")
+                res = cls._read_h5(f, h5py)
+            res._check_rows()
+        except ResultsError:
+            raise
+        except _RowMismatch as exc:
+            raise ResultsError(path, f"expected one row per output time in every history, got {exc}; the file "
+                                     "is damaged or not flexmb's") from None
+        except Exception as exc:  # noqa: BLE001 - whatever a damaged file makes h5py raise is said in one line
+            raise ResultsError(path, f"expected a complete flexmb results file ({size} bytes), got one that "
+                                     f"cannot be read ({_read_problem(exc)}): truncated or damaged; run the "
+                                     "scenario again") from None
+        return res
+
+    def _check_rows(self) -> None:
+        """``_RowMismatch`` (a ``ValueError``) naming the first history whose shape does not fit the output
+        times."""
+        n = len(self.time)
+
+        def need(where, a, *tail):
+            if a is None:
+                return
+            shape = np.shape(a)
+            if len(shape) != 1 + len(tail) or shape[0] != n or any(t is not None and s != t
+                                                                    for s, t in zip(shape[1:], tail)):
+                want = "(" + ", ".join([str(n)] + ["*" if t is None else str(t) for t in tail]) + ")"
+                raise _RowMismatch(f"shape {shape} in '{where}' for {n} output times (expected {want})")
+
+        if np.ndim(self.time) != 1:
+            raise _RowMismatch(f"shape {np.shape(self.time)} in 'time' (expected one dimension)")
+        for name, b in self.bodies.items():
+            need(f"bodies/{name}/q_f", b.q_f, len(b.names))
+            need(f"bodies/{name}/q_f_dot", b.q_f_dot, len(b.names))
+            need(f"bodies/{name}/position", b.position, 3)
+            need(f"bodies/{name}/rotation", b.rotation, 3, 3)
+        for name, j in self.joints.items():
+            need(f"joints/{name}/q", j.q, None)
+            need(f"joints/{name}/v", j.v, None)
+            need(f"joints/{name}/position", j.position, 3)
+            need(f"joints/{name}/rotation", j.rotation, 3, 3)
+            need(f"joints/{name}/driver_force", j.driver_force)
+        for name, p in self.points.items():
+            need(f"points/{name}/position", p.position, 3)
+            need(f"points/{name}/displacement", p.displacement, 3)
+        for group, items in (("forces", self.forces), ("constraints", self.constraints)):
+            for name, e in items.items():
+                for key in ("force", "torque", "point1", "point2"):
+                    need(f"{group}/{name}/{key}", getattr(e, key), 3)
+                need(f"{group}/{name}/joint_force", getattr(e, "joint_force", None))
+        for key, e in (self.energy or {}).items():
+            need(f"energy/{key}", e)
+
+    @classmethod
+    def _read_h5(cls, f, h5py) -> "Results":
         def text(value, default=""):
             if value is None:
                 return default
@@ -408,68 +464,67 @@ class Results:
         def js(value, default):
             return default if value is None else json.loads(text(value))
 
-        with h5py.File(path, "r") as f:
-            a = f.attrs
-            time = f["time"][()]
-            bodies: dict[str, BodyResult] = {}
-            for body_name, g in f.get("bodies", {}).items():
-                drawing = None
-                if "drawing" in g:
-                    dr = g["drawing"]
-                    drawing = Drawing(dr["vertices"][()], dr["faces"][()], dr["normals"][()],
-                                      dr["colors"][()], dr["shapes"][()],
-                                      [(np.array(p, float), k) for p, k in js(dr.attrs.get("supports"), [])],
-                                      float(dr.attrs.get("size", 0.0)))
-                bodies[body_name] = BodyResult(
-                    names=texts(g["q_f"].attrs.get("names", [])), q_f=g["q_f"][()], q_f_dot=g["q_f_dot"][()],
-                    position=g["position"][()], rotation=g["rotation"][()],
-                    kind=text(g.attrs.get("kind"), "flexible"), length=float(g.attrs.get("length", 0.0)),
-                    coordinate_kinds=texts(g.attrs.get("coordinate_kinds")),
-                    coordinate_directions=texts(g.attrs.get("coordinate_directions")), drawing=drawing)
-            joints: dict[str, JointResult] = {}
-            joint_types: dict[str, str] = {}
-            for joint_name, g in f.get("joints", {}).items():
-                jt = text(g.attrs.get("type"))
-                joints[joint_name] = JointResult(
-                    q=g["q"][()], v=g["v"][()],
-                    position=g["position"][()] if "position" in g else None,
-                    rotation=g["rotation"][()] if "rotation" in g else None,
-                    type=jt, axis=np.asarray(g.attrs["axis"], float) if "axis" in g.attrs else None,
-                    parent=text(g.attrs.get("parent")), child=text(g.attrs.get("child")),
-                    anchor=(_read_anchors(g) or [None])[0],
-                    driver_force=g["driver_force"][()] if "driver_force" in g else None)
-                if jt:
-                    joint_types[joint_name] = jt
-            points = {name: PointResult(text(g.attrs.get("body")), np.asarray(g.attrs.get("at"), float),
-                                        g["position"][()], g["displacement"][()])
-                      for name, g in f.get("points", {}).items()}
-            forces = {}
-            for name, g in f.get("forces", {}).items():
-                forces[name] = ForceResult(
-                    text(g.attrs.get("type")), g["force"][()], g["torque"][()],
-                    g["point1"][()] if "point1" in g else None, g["point2"][()] if "point2" in g else None,
-                    g["joint_force"][()] if "joint_force" in g else None, texts(g.attrs.get("bodies")),
-                    text(g.attrs.get("joint")), tuple(_read_anchors(g)))
-            constraints = {name: ConstraintResult(text(g.attrs.get("type")), g["force"][()], g["torque"][()],
-                                                  g["point1"][()], g["point2"][()],
-                                                  tuple(texts(g.attrs.get("bodies"))), tuple(_read_anchors(g)))
-                           for name, g in f.get("constraints", {}).items()}
-            energy = ({k: f["energy"][k][()] for k in ENERGY_KEYS} if "energy" in f else None)
-            extra = {"joint_types": joint_types} if joint_types else {}
-            extra["flexmb_version"] = text(a.get("flexmb_version"))
-            if a.get("description") is not None:
-                extra["description"] = text(a.get("description"))
-            for key in _EXTRA_KEYS:
-                if key in a:
-                    extra[key] = js(a[key], None)
-            return cls(
-                name=text(a.get("name")), time=time, bodies=bodies, joints=joints,
-                scenario_yaml=text(a.get("scenario")), status=text(a.get("status"), "complete"),
-                message=text(a.get("message")), steps=int(a.get("steps", 0)),
-                rhs_evaluations=int(a.get("rhs_evaluations", 0)),
-                wall_time_s=float(a.get("wall_time_s", 0.0)), t_end=float(a.get("t_end", 0.0)),
-                extra=extra, points=points, forces=forces, constraints=constraints, energy=energy,
-                warnings=list(js(a.get("warnings"), [])))
+        a = f.attrs
+        time = f["time"][()]
+        bodies: dict[str, BodyResult] = {}
+        for body_name, g in _get(f, "bodies", {}).items():
+            drawing = None
+            if "drawing" in g:
+                dr = g["drawing"]
+                drawing = Drawing(dr["vertices"][()], dr["faces"][()], dr["normals"][()],
+                                  dr["colors"][()], dr["shapes"][()],
+                                  [(np.array(p, float), k) for p, k in js(_get(dr.attrs, "supports"), [])],
+                                  float(_get(dr.attrs, "size", 0.0)))
+            bodies[body_name] = BodyResult(
+                names=texts(_get(g["q_f"].attrs, "names", [])), q_f=g["q_f"][()], q_f_dot=g["q_f_dot"][()],
+                position=g["position"][()], rotation=g["rotation"][()],
+                kind=text(_get(g.attrs, "kind"), "flexible"), length=float(_get(g.attrs, "length", 0.0)),
+                coordinate_kinds=texts(_get(g.attrs, "coordinate_kinds")),
+                coordinate_directions=texts(_get(g.attrs, "coordinate_directions")), drawing=drawing)
+        joints: dict[str, JointResult] = {}
+        joint_types: dict[str, str] = {}
+        for joint_name, g in _get(f, "joints", {}).items():
+            jt = text(_get(g.attrs, "type"))
+            joints[joint_name] = JointResult(
+                q=g["q"][()], v=g["v"][()],
+                position=g["position"][()] if "position" in g else None,
+                rotation=g["rotation"][()] if "rotation" in g else None,
+                type=jt, axis=np.asarray(g.attrs["axis"], float) if "axis" in g.attrs else None,
+                parent=text(_get(g.attrs, "parent")), child=text(_get(g.attrs, "child")),
+                anchor=(_read_anchors(g) or [None])[0],
+                driver_force=g["driver_force"][()] if "driver_force" in g else None)
+            if jt:
+                joint_types[joint_name] = jt
+        points = {name: PointResult(text(_get(g.attrs, "body")), np.asarray(_get(g.attrs, "at"), float),
+                                    g["position"][()], g["displacement"][()])
+                  for name, g in _get(f, "points", {}).items()}
+        forces = {}
+        for name, g in _get(f, "forces", {}).items():
+            forces[name] = ForceResult(
+                text(_get(g.attrs, "type")), g["force"][()], g["torque"][()],
+                g["point1"][()] if "point1" in g else None, g["point2"][()] if "point2" in g else None,
+                g["joint_force"][()] if "joint_force" in g else None, texts(_get(g.attrs, "bodies")),
+                text(_get(g.attrs, "joint")), tuple(_read_anchors(g)))
+        constraints = {name: ConstraintResult(text(_get(g.attrs, "type")), g["force"][()], g["torque"][()],
+                                              g["point1"][()], g["point2"][()],
+                                              tuple(texts(_get(g.attrs, "bodies"))), tuple(_read_anchors(g)))
+                       for name, g in _get(f, "constraints", {}).items()}
+        energy = ({k: f["energy"][k][()] for k in ENERGY_KEYS} if "energy" in f else None)
+        extra = {"joint_types": joint_types} if joint_types else {}
+        extra["flexmb_version"] = text(_get(a, "flexmb_version"))
+        if _get(a, "description") is not None:
+            extra["description"] = text(_get(a, "description"))
+        for key in _EXTRA_KEYS:
+            if key in a:
+                extra[key] = js(a[key], None)
+        return cls(
+            name=text(_get(a, "name")), time=time, bodies=bodies, joints=joints,
+            scenario_yaml=text(_get(a, "scenario")), status=text(_get(a, "status"), "complete"),
+            message=text(_get(a, "message")), steps=int(_get(a, "steps", 0)),
+            rhs_evaluations=int(_get(a, "rhs_evaluations", 0)),
+            wall_time_s=float(_get(a, "wall_time_s", 0.0)), t_end=float(_get(a, "t_end", 0.0)),
+            extra=extra, points=points, forces=forces, constraints=constraints, energy=energy,
+            warnings=list(js(_get(a, "warnings"), [])))
 
     @property
     def description(self) -> str:
@@ -487,6 +542,12 @@ class Results:
         return str(doc.get("description", "") or "") if isinstance(doc, dict) else ""
 
 
+def _ds(group, name: str, *, data):
+    """A dataset with a Fletcher-32 checksum: a flipped bit in its data makes reading it fail (a
+    ``ResultsError`` naming the file) instead of giving a wrong number."""
+    return group.create_dataset(name, data=data, fletcher32=True)
+
+
 def _write_anchors(g, anchors) -> None:
     if not anchors:
         return
@@ -495,8 +556,8 @@ def _write_anchors(g, anchors) -> None:
         h = ag.create_group(str(i))
         h.attrs["body"] = a.body
         h.attrs["at"] = np.asarray(a.at, float)
-        h.create_dataset("shapes", data=np.asarray(a.shapes, float).reshape(3, -1))
-        h.create_dataset("rotations", data=np.asarray(a.rotations, float).reshape(3, -1))
+        _ds(h, "shapes", data=np.asarray(a.shapes, float).reshape(3, -1))
+        _ds(h, "rotations", data=np.asarray(a.rotations, float).reshape(3, -1))
 
 
 def _read_anchors(g) -> list:
@@ -509,6 +570,24 @@ def _read_anchors(g) -> list:
         out.append(Anchor(body.decode() if isinstance(body, bytes) else str(body), np.asarray(h.attrs["at"], float),
                           h["shapes"][()], h["rotations"][()]))
     return out
+
+
+def _get(mapping, key, default=None):
+    """``mapping[key]`` if the key is there, else ``default``; unlike h5py's ``get`` (``Mapping.get``), an
+    object that is there but cannot be read (a damaged header) raises instead of reading as absent."""
+    return mapping[key] if key in mapping else default
+
+
+class _RowMismatch(ValueError):
+    """A history of a results file whose rows are not the output times'."""
+
+
+def _read_problem(exc: BaseException) -> str:
+    """What went wrong reading a damaged file, in a few words."""
+    text = " ".join(str(exc).split())
+    if "filter" in text.lower() or "checksum" in text.lower():
+        return "a checksum does not match: its bytes changed after it was written"
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 def _finite(x) -> float | None:

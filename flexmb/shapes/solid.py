@@ -74,6 +74,8 @@ class SolidShapeSet(ShapeSet):
         self.build_info = {"dofs": 3 * self.n_nodes, "coordinates": self.n_f, "seconds": time.perf_counter() - t0,
                            "from_cache": bool(self.from_cache),
                            "cache": str(self.cache_file) if self.cache_file is not None else None}
+        if self._cache_problem:
+            self.build_info["rebuilt"] = self._cache_problem
 
     def _build(self) -> None:
         self.K, self.M, self._vb = assemble(self.mesh, youngs_modulus=self._E, poisson_ratio=self._nu,
@@ -139,38 +141,81 @@ class SolidShapeSet(ShapeSet):
         return h.hexdigest()
 
     def _load(self) -> bool:
+        """Take the reduced body from its cache entry if there is one and it is whole: every field present
+        with the shape this body needs, finite, and the SHA-256 of the fields' bytes equal to the one stored
+        with them. An entry that is not (truncated, damaged, of another shape) is rebuilt and replaced; the
+        reason goes into ``build_info['rebuilt']`` (the run prints it)."""
+        self._cache_problem = None
         if self.cache_file is None or not self.cache_file.is_file():
             return False
         try:
             with np.load(self.cache_file, allow_pickle=False) as z:
+                missing = [k for k in self.CACHE_FIELDS + ("digest",) if k not in z.files]
+                if missing:
+                    raise ValueError(f"expected the fields {', '.join(missing)}, got none")
                 d = {k: z[k] for k in self.CACHE_FIELDS}
-        except Exception:                           # noqa: BLE001 - a damaged cache is rebuilt
+                digest = str(z["digest"])
+            problem = self._cache_entry_problem(d) or (
+                None if digest == _digest(d) else "expected the checksum stored with it, got another: its bytes "
+                                                  "changed after it was written")
+            if problem:
+                raise ValueError(problem)
+            coordinates = tuple(Coordinate(f"mode.{k + 1}", CoordinateKind(kd.split(":")[0]), kd.split(":")[1],
+                                           k + 1) for k, kd in enumerate(d["kinds"].tolist()))
+        except Exception as exc:                    # noqa: BLE001 - a damaged entry is rebuilt, and said so
+            why = " ".join(str(exc).split()) or type(exc).__name__
+            self._cache_problem = (f"the cache entry {self.cache_file} was unusable ({why}); it was rebuilt and "
+                                   "replaced")
             return False
         self.basis, self.interface_basis, self.frequencies = d["basis"], d["interface_basis"], d["frequencies"]
         self._pairs = [tuple(int(i) for i in p) for p in d["pairs"]]
         self._k_ff = d["k_ff"]
         self._rule = (d["rule_points"], d["rule_weights"], d["rule_S"])
         self._gamma = d["gamma"]
-        self.coordinates = tuple(Coordinate(f"mode.{k + 1}", CoordinateKind(kd.split(":")[0]), kd.split(":")[1],
-                                            k + 1) for k, kd in enumerate(d["kinds"].tolist()))
-        return len(self.coordinates) == len(self.spec.names())
+        self.coordinates = coordinates
+        return True
+
+    def _cache_entry_problem(self, d: dict) -> str | None:
+        """What is wrong with the fields ``d`` of a cache entry for this body ('expected ..., got ...'), or
+        None."""
+        n_f = len(self.spec.names())
+        n_p = np.shape(d["rule_weights"])[0] if np.ndim(d["rule_weights"]) == 1 else -1
+        want = {"basis": (3 * self.n_nodes, n_f), "interface_basis": (len(self.spec.interfaces), 6, n_f),
+                "frequencies": (n_f,), "k_ff": (n_f, n_f), "kinds": (n_f,), "rule_points": (n_p, 3),
+                "rule_weights": (n_p,), "rule_S": (n_p, 3, n_f)}
+        for key, shape in want.items():
+            if np.shape(d[key]) != shape:
+                return f"expected '{key}' of shape {shape}, got {np.shape(d[key])}"
+        if n_p <= 0 or n_p % max(self.mesh.t.shape[1], 1):
+            return f"expected a quadrature rule of whole elements, got {n_p} points for {self.mesh.t.shape[1]} elements"
+        if np.shape(d["gamma"]) not in ((0, n_f, n_f), (15, n_f, n_f)):
+            return f"expected 'gamma' of shape (0 or 15, {n_f}, {n_f}), got {np.shape(d['gamma'])}"
+        pairs = np.asarray(d["pairs"])
+        if pairs.ndim != 2 or pairs.shape[1] != 2 or (pairs.size and (pairs.min() < 0 or pairs.max() >= n_f)):
+            return f"expected 'pairs' of coordinate indices (k, 2) below {n_f}, got shape {pairs.shape}"
+        for key in ("basis", "interface_basis", "frequencies", "k_ff", "rule_points", "rule_weights", "rule_S",
+                    "gamma"):
+            if not np.issubdtype(np.asarray(d[key]).dtype, np.floating) or not np.all(np.isfinite(d[key])):
+                return f"expected finite numbers in '{key}', got {np.asarray(d[key]).dtype} with non-finite values"
+        kinds = [str(k).split(":") for k in d["kinds"].tolist()]
+        valid = {k.value for k in CoordinateKind}
+        if any(len(k) != 2 or k[0] not in valid for k in kinds):
+            return f"expected 'kinds' as 'kind:direction' with a kind of {sorted(valid)}, got {d['kinds'].tolist()}"
+        return None
 
     def _save(self) -> None:
         if self.cache_file is None:
             return
-        import os
-        import tempfile
-        try:
-            self.cache_file.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=self.cache_file.parent, suffix=".npz.part")
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, basis=self.basis, interface_basis=self.interface_basis, frequencies=self.frequencies,
-                         pairs=np.array(self._pairs, int).reshape(-1, 2), k_ff=self._k_ff,
-                         kinds=np.array([f"{c.kind.value}:{c.direction}" for c in self.coordinates]),
-                         rule_points=self._rule[0], rule_weights=self._rule[1], rule_S=self._rule[2],
-                         gamma=self._gamma)
-            os.replace(tmp, self.cache_file)
-        except OSError:                              # a read-only home: no cache, no failure
+        from ..files import atomic_write
+        d = {"basis": self.basis, "interface_basis": self.interface_basis, "frequencies": self.frequencies,
+             "pairs": np.array(self._pairs, int).reshape(-1, 2), "k_ff": self._k_ff,
+             "kinds": np.array([f"{c.kind.value}:{c.direction}" for c in self.coordinates]),
+             "rule_points": self._rule[0], "rule_weights": self._rule[1], "rule_S": self._rule[2],
+             "gamma": self._gamma}
+        d = {k: np.asarray(v) for k, v in d.items()}
+        try:                                         # written aside and renamed: never a half-written entry
+            atomic_write(self.cache_file, lambda fh: np.savez(fh, digest=np.array(_digest(d)), **d))
+        except OSError:                              # a read-only or full cache: no cache, no failure
             pass
 
     # ------------------------------------------------------------------ cost before paying it
@@ -579,6 +624,17 @@ class factorize:
     def solve(self, b):
         b = np.asarray(b)
         return self.lu.solve(np.ascontiguousarray(b[self.p]))[self.inv]
+
+
+def _digest(fields: dict) -> str:
+    """SHA-256 (hex) of a cache entry's fields: each one's name, dtype, shape and bytes, in a fixed order."""
+    import hashlib
+    h = hashlib.sha256()
+    for key in sorted(fields):
+        a = np.ascontiguousarray(fields[key])
+        h.update(f"{key}:{a.dtype.str}:{a.shape};".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
 
 
 def cache_path(key: str):

@@ -146,6 +146,6 @@ def integrate_generalized_alpha(problem, t_out, *, step: float, rho_inf: float =
             k += 1
     except FloatingPointError as exc:
         status, message, t_fail = "failed", str(exc), t
-    except KeyboardInterrupt:
-        status, message, t_fail = "interrupted", "interrupted by the user", t
+    except KeyboardInterrupt as exc:      # Ctrl-C, or SIGTERM/SIGHUP raised alike by the CLI ('terminated by ...')
+        status, message, t_fail = "interrupted", str(exc) or "interrupted by the user", t
     return IntegrationResult(t_out[:k], Y[:k], steps, nfev[0], status, message, t_fail)

@@ -127,8 +127,8 @@ def integrate(problem, t_out: np.ndarray, *, method: str = "dop853", rtol: float
                 if solver.status == "finished" and k < n:     # round-off at the end
                     Y[k:] = solver.y
                     k = n
-    except KeyboardInterrupt:
-        status, message, t_fail = "interrupted", "interrupted by the user", float(solver.t)
+    except KeyboardInterrupt as exc:      # Ctrl-C, or SIGTERM/SIGHUP raised alike by the CLI ('terminated by ...')
+        status, message, t_fail = "interrupted", str(exc) or "interrupted by the user", float(solver.t)
     except ModelBreakdown as exc:
         status, message, t_fail = "failed", str(exc), float(solver.t)
     if project is not None:

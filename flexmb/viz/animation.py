@@ -17,6 +17,12 @@ What the page adds to meshcat's viewer:
   changing the hash seeks again); the space bar plays and pauses;
 - meshcat's own player (Open Controls, top right: Animations -> play, pause, reset, time,
   timeScale) works as usual; its ``time`` is playback time (simulated time x slow motion).
+
+Nothing of the run reaches the page as markup: every text (scenario name and description, the names of
+bodies, joints, points, elements and coordinates in the panel's lines, notes, status) is HTML-escaped in the
+markup and, in the script's data, JSON with ``<``, ``>``, ``&`` and the line separators written as ``\\uXXXX``
+escapes (``script_json``), so no text can close the script element or open a tag; the meshcat commands are
+base64. The page is written with ``flexmb.files.atomic_write``.
 """
 from __future__ import annotations
 
@@ -28,7 +34,20 @@ from dataclasses import dataclass
 from pathlib import Path
 
 
+from ..files import atomic_write
 from .scene import MAX_MORPH_TARGETS, Scene, build_scene
+
+_SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028", "\u2029": "\\u2029"}
+
+
+def script_json(data) -> str:
+    """``data`` as JSON that is safe inside an HTML ``<script>`` element: ``<``, ``>``, ``&`` (and U+2028/2029)
+    as ``\\uXXXX`` escapes, which JavaScript reads back as the same characters, so that no string can end
+    the element (``</script>``) or start a comment or tag there."""
+    text = json.dumps(data)
+    for ch, esc in _SCRIPT_ESCAPES.items():
+        text = text.replace(ch, esc)
+    return text
 
 
 @dataclass(frozen=True)
@@ -171,7 +190,7 @@ def scene_page(scene: Scene) -> str:
     desc = html.escape(facts["description"])
     js = viewer_javascript().replace("</script", "<\\/script")
     commands = [encode_command(c) for c in scene.commands] + [encode_command(scene.animation)]
-    data = (f"var FLEXMB_INFO = {json.dumps(facts)};\n"
+    data = (f"var FLEXMB_INFO = {script_json(facts)};\n"
             f"var FLEXMB_COMMANDS = [\n" + ",\n".join(f'"{c}"' for c in commands) + "];\n")
     name = html.escape(scene.name or "flexmb run")
     return f"""<!DOCTYPE html>
@@ -211,9 +230,7 @@ def write_animation(results, path, *, scale: float | None = None,
     t0 = _time.perf_counter()
     scene = build_scene(results, scale=scale, slow_motion=slow_motion)
     page = scene_page(scene)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(page, encoding="utf-8")
+    path = atomic_write(path, lambda f: f.write(page), mode="w")
     return AnimationInfo(
         path=path, size_bytes=path.stat().st_size, seconds=_time.perf_counter() - t0,
         frames=scene.n_frames, slow_motion=scene.slow_motion, scale=scene.scale,
@@ -221,4 +238,4 @@ def write_animation(results, path, *, scale: float | None = None,
         reduced={b.name: (b.rms_error, b.max_error) for b in scene.bodies if b.reduced})
 
 
-__all__ = ["AnimationInfo", "MAX_MORPH_TARGETS", "scene_page", "write_animation"]
+__all__ = ["AnimationInfo", "MAX_MORPH_TARGETS", "scene_page", "script_json", "write_animation"]

@@ -1,8 +1,11 @@
-"""``flexmb view``: play a run in a meshcat server on this machine (loopback only).
+"""``flexmb view``: play a run in a meshcat server on this machine (loopback only by default).
 
-The server is meshcat's own (``python -m meshcat.servers.zmqserver``: ZMQ and web server on
-127.0.0.1, next free ports from 6000 and 7000), started here as a child process so that it can
-be made to die with us: on Linux it gets ``PR_SET_PDEATHSIG`` (SIGTERM when this process dies,
+The server is meshcat's own bridge (``meshcat.servers.zmqserver.ZMQWebSocketBridge``: ZMQ on 127.0.0.1
+from port 6000, the web server from port 7000), started by this module's own entry point (``python -m
+flexmb.viz.live --host ADDRESS``) rather than meshcat's, whose web server listens on every interface
+(0.0.0.0 and [::]) while printing 127.0.0.1: here the web server listens on ``host`` only (127.0.0.1 unless
+``flexmb view --host`` says otherwise, with a warning), and the ZMQ socket that accepts scene commands always
+on 127.0.0.1. It runs as a child process so that it can be made to die with us: on Linux it gets ``PR_SET_PDEATHSIG`` (SIGTERM when this process dies,
 even by SIGKILL), and ``MeshcatServer.stop`` (also run at exit) terminates it and waits.
 ``meshcat.Visualizer(zmq_url=...)`` connects to it; the scene's commands
 (``flexmb.viz.scene.build_scene``) are sent in order. The server replays its scene tree to every
@@ -31,30 +34,46 @@ def _die_with_parent() -> None:       # runs in the child between fork and exec 
         pass
 
 
-class MeshcatServer:
-    """A meshcat server child process. ``zmq_url``, ``web_url``; ``stop()`` ends it."""
+LOOPBACK = "127.0.0.1"
 
-    def __init__(self, *, timeout: float = 30.0):
-        args = [sys.executable, "-u", "-m", "meshcat.servers.zmqserver"]
+
+class ServerError(RuntimeError):
+    """The viewer's server could not start (e.g. ``--host`` an address of no interface of this machine)."""
+
+
+class MeshcatServer:
+    """A meshcat server child process whose web server listens on ``host`` (default 127.0.0.1) and whose
+    ZMQ socket on 127.0.0.1. ``zmq_url``, ``web_url``; ``stop()`` ends it."""
+
+    def __init__(self, *, host: str = LOOPBACK, timeout: float = 30.0):
+        from pathlib import Path
+        args = [sys.executable, "-u", "-m", "flexmb.viz.live", "--host", host]
+        root = str(Path(__file__).resolve().parents[2])         # the directory holding flexmb/
+        env = dict(os.environ)
+        env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
         kwargs = {}
         if sys.platform.startswith("linux"):
             kwargs["preexec_fn"] = _die_with_parent
         self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                                     stdin=subprocess.DEVNULL, **kwargs)
+                                     stdin=subprocess.DEVNULL, env=env, **kwargs)
         atexit.register(self.stop)
+        self.host = host
         self.zmq_url = self.web_url = None
         deadline = time.monotonic() + timeout
         while self.web_url is None:
             line = self.proc.stdout.readline().decode("utf-8", "replace").strip()
+            if line.startswith("error="):
+                self.stop()
+                raise ServerError(line.split("=", 1)[1])
             if not line and self.proc.poll() is not None:
-                raise RuntimeError(f"the meshcat server exited at start (code {self.proc.returncode})")
+                raise ServerError(f"the meshcat server exited at start (code {self.proc.returncode})")
             if line.startswith("zmq_url="):
                 self.zmq_url = line.split("=", 1)[1]
             elif line.startswith("web_url="):
                 self.web_url = line.split("=", 1)[1]
             if time.monotonic() > deadline:
                 self.stop()
-                raise RuntimeError("the meshcat server did not report its URLs in time")
+                raise ServerError("the meshcat server did not report its URLs in time")
 
     @property
     def pid(self) -> int:
@@ -92,13 +111,23 @@ def send_scene(vis, scene: Scene) -> int:
     return len(cmds)
 
 
-def serve(scene: Scene, *, out=None, stop_after: float | None = None) -> int:
-    """Start a server, print its URL to ``out`` (default stdout), play ``scene`` there and wait
-    until Ctrl-C or SIGTERM (or ``stop_after`` seconds); always stops the server. Returns 0."""
+def serve(scene: Scene, *, host: str = LOOPBACK, out=None, stop_after: float | None = None) -> int:
+    """Start a server whose web page is served on ``host`` (default 127.0.0.1: this machine only), print its
+    URL to ``out`` (default stdout), play ``scene`` there and wait until Ctrl-C or SIGTERM (or ``stop_after``
+    seconds); always stops the server. Returns 0, or 2 when the server cannot listen on ``host``."""
     import meshcat
 
     out = out if out is not None else sys.stdout
-    server = MeshcatServer()
+    if not _is_loopback(host):
+        print(f"flexmb view: warning: the viewer listens on {host}: anyone who can reach this machine on its "
+              "port can watch the run (the server takes scene commands on 127.0.0.1 only); omit --host to keep "
+              "it to this machine", file=sys.stderr, flush=True)
+    try:
+        server = MeshcatServer(host=host)
+    except ServerError as exc:
+        print(f"flexmb view: --host {host}: expected an address this machine can listen on, got: {exc}",
+              file=sys.stderr, flush=True)
+        return 2
     try:
         # meshcat prints its own two lines ("You can open the visualizer ..." and the URL);
         # keep them off our output
@@ -135,3 +164,60 @@ def serve(scene: Scene, *, out=None, stop_after: float | None = None) -> int:
         server.stop()
     print("flexmb view: server stopped", file=out, flush=True)
     return 0
+
+
+def _is_loopback(host: str) -> bool:
+    import ipaddress
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return host == "localhost"
+
+
+def _url_host(host: str) -> str:
+    """The host part of a URL for ``host`` (IPv6 in brackets; the unspecified address as this machine's
+    loopback, where a browser here reaches it)."""
+    import ipaddress
+    try:
+        ip = ipaddress.ip_address(host)
+    except ValueError:
+        return host
+    if ip.is_unspecified:
+        return LOOPBACK if ip.version == 4 else "[::1]"
+    return f"[{ip}]" if ip.version == 6 else str(ip)
+
+
+def _server_main(argv=None) -> int:
+    """The child: meshcat's ZMQ-to-WebSocket bridge with its web server bound to ``--host`` only and its ZMQ
+    socket to 127.0.0.1; prints ``zmq_url=``, ``web_url=`` (or ``error=``) and serves until terminated."""
+    import argparse
+    parser = argparse.ArgumentParser(prog="python -m flexmb.viz.live")
+    parser.add_argument("--host", default=LOOPBACK)
+    host = parser.parse_args(argv).host
+    try:
+        from meshcat.servers import zmqserver
+
+        class Bridge(zmqserver.ZMQWebSocketBridge):
+            def make_app(self):                 # meshcat's listen(port) binds every interface: bind one
+                app = super().make_app()
+                listen = app.listen
+                app.listen = lambda port, **kw: listen(port, address=host, **kw)
+                return app
+
+        bridge = Bridge(host=LOOPBACK)          # ZMQ on loopback; the web server on `host` (make_app)
+        web_url = f"http://{_url_host(host)}:{bridge.fileserver_port}/static/"
+    except Exception as exc:  # noqa: BLE001 - reported to the parent in one line
+        print(f"error={type(exc).__name__}: {' '.join(str(exc).split())}", flush=True)
+        return 2
+    print(f"zmq_url={bridge.zmq_url}", flush=True)
+    print(f"web_url={web_url}", flush=True)
+    sys.stdout = open(os.devnull, "w")          # nobody reads the pipe any more: never block on it
+    try:
+        bridge.run()
+    except KeyboardInterrupt:
+        pass
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(_server_main())

@@ -18,7 +18,10 @@ The coordinates are grouped by what the results say of them (kind and direction,
 set), not by their names.
 
 matplotlib is imported inside the functions, and figures are drawn with the Agg canvas directly
-(no ``pyplot``), so this neither needs a display nor changes a user's backend.
+(no ``pyplot``), so this neither needs a display nor changes a user's backend. Texts from the run (name,
+description, names) are drawn as they are (``text.parse_math`` off: a ``$`` in a description is a dollar sign,
+never mathtext that could fail to parse); a file is named after a body only if the name is a plain name
+(``flexmb.files.plain_name``), and each figure is written with ``flexmb.files.atomic_write``.
 """
 from __future__ import annotations
 
@@ -26,6 +29,8 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+
+from ..files import atomic_write, plain_name
 
 DPI = 150
 _WIDTH_IN = 11.0
@@ -48,8 +53,17 @@ def plot_results(results, out_dir) -> list[Path]:
         The files written, in order: per body bending, axial, other; then ``joints.png``.
         Bodies without elastic coordinates and runs without samples produce no figure.
     """
+    import matplotlib
+
+    for name in results.bodies:                  # a body's name becomes a file name: it must stay in plots/
+        plain_name(name, "plots: body name")
     plots_dir = Path(out_dir) / "plots"
     plots_dir.mkdir(parents=True, exist_ok=True)
+    with matplotlib.rc_context({"text.parse_math": False}):
+        return _plot_all(results, plots_dir)
+
+
+def _plot_all(results, plots_dir: Path) -> list[Path]:
     time = np.asarray(results.time, dtype=float)
     if time.size == 0:
         return []
@@ -217,8 +231,7 @@ def _style(ax, *, ylabel: str, last_row: bool) -> None:
 
 def _save(fig, path: Path) -> Path:
     # zlib level 1: a third larger than the default 6, and four times faster to encode
-    fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1})
-    return path
+    return atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=DPI, pil_kwargs={"compress_level": 1}))
 
 
 def _bending_figure(time, q_f, bending, body_name, title, path, names) -> Path:

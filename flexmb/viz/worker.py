@@ -6,7 +6,8 @@ machine's other core while this process integrates. After the run, ``results.h5`
 the worker draws ``plots/*.png`` from it while this process builds the animation page.
 
 Protocol: one JSON line per request on the worker's stdin, ``{"results": path, "out": dir}``, one JSON
-line back, ``{"ok": [file names]}`` or ``{"error": message}``; the worker exits at the end of its input.
+line back, ``{"ok": [file names]}`` or ``{"error": message}`` (with ``"os_error": errno`` when writing failed,
+raised again as that ``OSError`` here); the worker exits at the end of its input.
 It ignores Ctrl-C (the parent stops it). A worker that cannot start or that dies is replaced by drawing
 in this process (the same plots, later); an error raised by the plotting code itself is an error of the
 run, as it would be in this process.
@@ -65,6 +66,8 @@ class PlotWorker:
             answer = None
         if not isinstance(answer, dict):
             return None
+        if isinstance(answer.get("os_error"), int):      # a full disk there is a full disk here
+            raise OSError(answer["os_error"], os.strerror(answer["os_error"]))
         if "error" in answer:
             raise PlotError(f"plots: {answer['error']}")
         return [str(n) for n in answer.get("ok", [])]
@@ -106,6 +109,8 @@ def _serve() -> int:
             answer = {"ok": names}
         except Exception as exc:                      # reported to the parent, which fails the run
             answer = {"error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
+            if isinstance(exc, OSError) and isinstance(exc.errno, int):
+                answer["os_error"] = exc.errno
         sys.stdout.write(json.dumps(answer) + "\n")
         sys.stdout.flush()
     return 0
