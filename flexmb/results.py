@@ -41,8 +41,14 @@ from .files import ResultsError, atomic_write, default_file_mode, plain_name  # 
 
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
 LIBVER = ("v110", "latest")
-"""HDF5 file format of ``results.h5``: 1.10's, whose superblock and object headers (attributes included) carry
-checksums, so that damage shows as an error when read (HDF5 >= 1.10 reads it)."""
+"""HDF5 file format of ``results.h5``: 1.10's, whose superblock and object headers carry checksums, so that
+damage shows as an error when read (HDF5 >= 1.10 reads it). The datasets carry Fletcher-32 checksums."""
+SEAL_BYTES = 512
+SEAL_MAGIC = "flexmb-results "
+"""``results.h5`` starts with a 512-byte HDF5 user block, the seal: ``flexmb-results sha256=<hex> bytes=<n>``, the
+SHA-256 and length of everything after it, written once the file is complete. ``Results.load`` checks it before
+HDF5 reads anything: a damaged file is refused whole, never parsed (HDF5 can loop forever on a damaged global
+heap, or read a damaged group as absent), and no flipped bit reads as a wrong number or name."""
 # ``Results.extra`` entries the file keeps (JSON texts in root attributes)
 _EXTRA_KEYS = ("initial_consistency", "constraint_drift", "energy_note", "energy_quadrature_error", "method", "exact_frame",
                "driven_joints", "work_estimate", "bodies_built")
@@ -261,10 +267,19 @@ class Results:
 
         self._check_names()
 
-        def write(tmp):
-            with h5py.File(tmp, "w", libver=LIBVER) as f:
+        def write(fh):
+            # the file is built in memory (HDF5's core driver) and written to disk by Python's own I/O: a full
+            # disk is then an OSError like any other, where HDF5 writing to a full disk itself fails in its
+            # buffers' flush at close and can crash the process (seen: a segmentation fault on a full tmpfs)
+            import uuid
+            with h5py.File(f"flexmb-results-{uuid.uuid4().hex}.h5", "w", driver="core", backing_store=False,
+                           libver=LIBVER, userblock_size=SEAL_BYTES) as f:
                 self._write_h5(f, h5py, __version__)
-        return atomic_write(path, write, mode="path")
+                f.flush()
+                image = f.id.get_file_image()
+            fh.write(_seal_head(image))
+            fh.write(image)
+        return atomic_write(path, write, mode="wb")
 
     def _check_names(self) -> None:
         """Every name that becomes an HDF5 group is a plain name (``flexmb.files.plain_name``), checked before
@@ -387,6 +402,7 @@ class Results:
         size = path.stat().st_size
         if size == 0:
             raise ResultsError(path, "expected a flexmb results file (HDF5), got an empty file (0 bytes)")
+        _check_seal(path, size)               # before HDF5 parses a byte of it
         import h5py
         try:
             hdf5 = h5py.is_hdf5(str(path))
@@ -570,6 +586,55 @@ def _read_anchors(g) -> list:
         out.append(Anchor(body.decode() if isinstance(body, bytes) else str(body), np.asarray(h.attrs["at"], float),
                           h["shapes"][()], h["rotations"][()]))
     return out
+
+
+def _file_digest(path, start: int) -> tuple[str, int]:
+    """(SHA-256 hex, length) of the bytes of ``path`` from ``start`` on."""
+    import hashlib
+    h, n = hashlib.sha256(), 0
+    with open(path, "rb") as f:
+        f.seek(start)
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+            n += len(block)
+    return h.hexdigest(), n
+
+
+def _seal_head(image: bytes) -> bytes:
+    """The ``SEAL_BYTES`` user block that seals the HDF5 file image ``image`` (what follows it on disk)."""
+    import hashlib
+    head = f"{SEAL_MAGIC}sha256={hashlib.sha256(image).hexdigest()} bytes={len(image)}\n".encode("ascii")
+    return head.ljust(SEAL_BYTES, b"\0")
+
+
+def _seal(path) -> None:
+    """(Re)write the seal of the HDF5 file ``path`` (one with a ``SEAL_BYTES`` user block) for its bytes now."""
+    digest, n = _file_digest(path, SEAL_BYTES)
+    head = f"{SEAL_MAGIC}sha256={digest} bytes={n}\n".encode("ascii")
+    with open(path, "r+b") as f:
+        f.write(head.ljust(SEAL_BYTES, b"\0"))
+
+
+def _check_seal(path, size: int) -> None:
+    """``ResultsError`` if ``path`` carries a seal its bytes do not match (nothing to check without one: a file
+    of an earlier flexmb)."""
+    import re
+    with open(path, "rb") as f:
+        head = f.read(SEAL_BYTES)
+    m = re.match(rb"flexmb-results sha256=([0-9a-f]{64}) bytes=(\d+)\n", head)
+    if m is None:
+        if head.startswith(SEAL_MAGIC.encode()):
+            raise ResultsError(path, "expected the seal at its start intact, got a damaged one: its bytes changed "
+                                     "after it was written; run the scenario again")
+        return
+    want = int(m.group(2))
+    have = size - SEAL_BYTES
+    if have != want:
+        raise ResultsError(path, f"expected {want + SEAL_BYTES} bytes (its length when written), got {size}: "
+                                 f"{'truncated' if have < want else 'bytes added'}; run the scenario again")
+    if _file_digest(path, SEAL_BYTES)[0] != m.group(1).decode():
+        raise ResultsError(path, "expected bytes matching the checksum written with them, got others: a checksum "
+                                 "does not match, its bytes changed after it was written; run the scenario again")
 
 
 def _get(mapping, key, default=None):
