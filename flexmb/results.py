@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .files import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
+from .storage import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
 
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
 LIBVER = ("v110", "latest")
@@ -282,7 +282,7 @@ class Results:
         return atomic_write(path, write, mode="wb")
 
     def _check_names(self) -> None:
-        """Every name that becomes an HDF5 group is a plain name (``flexmb.files.plain_name``), checked before
+        """Every name that becomes an HDF5 group is a plain name (``flexmb.storage.plain_name``), checked before
         anything is written: a name with '/' would put its data outside its group."""
         for what, names in (("body", self.bodies), ("joint", self.joints), ("point", self.points),
                             ("force element", self.forces), ("constraint", self.constraints)):
@@ -391,7 +391,7 @@ class Results:
     def load(cls, path) -> "Results":
         """Read a ``results.h5`` (or ``results.partial.h5``) written by :meth:`save`.
 
-        Raises ``flexmb.files.ResultsError`` (one line naming the file: what was expected, what was found) for
+        Raises ``flexmb.storage.ResultsError`` (one line naming the file: what was expected, what was found) for
         a missing, empty, truncated, damaged (a checksum that does not match) or foreign file, or one whose
         histories do not have one row per output time."""
         path = Path(path)

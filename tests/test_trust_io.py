@@ -40,7 +40,7 @@ import numpy as np
 import pytest
 
 from flexmb import cli
-from flexmb.files import ResultsError
+from flexmb.storage import ResultsError
 from flexmb.results import ForceResult, Results
 
 REPO = Path(__file__).resolve().parents[1]
@@ -204,8 +204,8 @@ def test_an_unwritable_out_is_refused_before_the_run(tmp_path, monkeypatch, caps
 def test_out_without_room_is_refused_before_the_run(tmp_path, monkeypatch, capsys):
     """Less free space than the results' estimate (flexmb.budget's output histories, once, plus 4 MB for the
     page and plots): exit 2, one line with both sizes, nothing started."""
-    import flexmb.files
-    monkeypatch.setattr(flexmb.files, "free_bytes", lambda path: 100_000)
+    import flexmb.storage
+    monkeypatch.setattr(flexmb.storage, "free_bytes", lambda path: 100_000)
     started = []
     monkeypatch.setattr(cli, "run_simulation", lambda sc, progress: started.append(1))
     code = cli.main(["run", SHAFT, "--out", str(tmp_path / "run"), "--quiet"])
@@ -257,8 +257,8 @@ def _can_mount_tmpfs() -> bool:
 
 _NO_ROOM_CHECK = r"""
 import sys
-import flexmb.files
-flexmb.files.free_bytes = lambda path: None      # skip the room check: let the disk fill for real
+import flexmb.storage
+flexmb.storage.free_bytes = lambda path: None      # skip the room check: let the disk fill for real
 from flexmb import cli
 sys.exit(cli.main(sys.argv[1:]))
 """

@@ -206,7 +206,7 @@ class SolidShapeSet(ShapeSet):
     def _save(self) -> None:
         if self.cache_file is None:
             return
-        from ..files import atomic_write
+        from ..storage import atomic_write
         d = {"basis": self.basis, "interface_basis": self.interface_basis, "frequencies": self.frequencies,
              "pairs": np.array(self._pairs, int).reshape(-1, 2), "k_ff": self._k_ff,
              "kinds": np.array([f"{c.kind.value}:{c.direction}" for c in self.coordinates]),
