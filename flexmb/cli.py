@@ -4,10 +4,11 @@ Exit codes: 0 success; 2 bad input (``ScenarioError``/``ModelError`` or a usage 
 per problem, and files flexmb cannot use (``flexmb.storage.FileError``: an ``--out`` it cannot write or
 without room for the results, checked before the run; a write that failed after it, the results then
 kept in a rescue folder that is named; a results file that cannot be read); 3 the simulation failed
-(partial results kept in ``results.partial.h5``); 1 anything else; interrupted: 130 for Ctrl-C
-(SIGINT), 143 for SIGTERM, 129 for SIGHUP (128 + the signal's number, the shell's convention), each
-handled alike: what the integration reached is kept in ``results.partial.h5`` with status
-'interrupted' and an earlier run's ``results.h5`` is left as it was. No traceback is printed unless
+(partial results kept in ``results.partial.h5``); 1 anything else; 130 interrupted: Ctrl-C (SIGINT),
+SIGTERM or SIGHUP, handled alike (as ``flexmb sweep`` does): what the integration reached is kept in
+``results.partial.h5`` with status 'interrupted' (its message names the signal) and an earlier run's
+``results.h5`` is left as it was; a signal that was ignored when flexmb started (``nohup``) stays ignored.
+No traceback is printed unless
 ``--debug``.
 
 The scenario loader and the engine are reached through :func:`load_scenario` and
@@ -53,7 +54,8 @@ def _on_terminate(signum, frame):
 
 @contextlib.contextmanager
 def _terminate_like_interrupt():
-    """SIGTERM and SIGHUP raise ``Terminated`` inside the block (main thread only; restored after)."""
+    """SIGTERM and SIGHUP raise ``Terminated`` inside the block (main thread only; restored after); one that is
+    ignored on entry (``nohup``) stays ignored."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -62,16 +64,12 @@ def _terminate_like_interrupt():
         for name in ("SIGTERM", "SIGHUP"):
             if hasattr(signal, name):
                 sig = getattr(signal, name)
-                previous[sig] = signal.signal(sig, _on_terminate)
+                if signal.getsignal(sig) is not signal.SIG_IGN:
+                    previous[sig] = signal.signal(sig, _on_terminate)
         yield
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-
-
-def _interrupt_code() -> int:
-    """130 after Ctrl-C, 128 + the signal's number after SIGTERM (143) or SIGHUP (129)."""
-    return 128 + _received[-1] if _received else EXIT_INTERRUPTED
 
 
 # ---------------------------------------------------------------------------- seams
@@ -196,11 +194,10 @@ def main(argv: list[str] | None = None) -> int:
     _received.clear()
     try:
         with _terminate_like_interrupt():
-            code = handler(args)
-        return _interrupt_code() if code == EXIT_INTERRUPTED else code
+            return handler(args)
     except KeyboardInterrupt as exc:
         _err(f"flexmb: {exc}" if isinstance(exc, Terminated) else "flexmb: interrupted")
-        return _interrupt_code()
+        return EXIT_INTERRUPTED
     except FileError as exc:
         if getattr(args, "debug", False):
             raise

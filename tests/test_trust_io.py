@@ -1,8 +1,8 @@
 """Trust, for files, pages and the network ("nothing silently dropped, nothing escapes, nothing hangs"):
 
 1. SIGTERM and SIGHUP mid-run are handled like Ctrl-C: the partial history is kept as results.partial.h5
-   (status 'interrupted'), an earlier run's files stay byte-identical, exit 128 + the signal (143, 129; 130 for
-   Ctrl-C); a signal during the moves into place is held until the directory is whole;
+   (status 'interrupted'), an earlier run's files stay byte-identical, exit 130 for all three (as ``flexmb
+   sweep``); a signal during the moves into place is held until the directory is whole;
 2. an --out that cannot be written (or has no room) is refused before the run; a write that fails after the
    run keeps the results in a rescue folder that is named, and leaves the run directory as it was;
 3. results.py refuses names that are not plain names (no '/', '.', '..');
@@ -69,7 +69,7 @@ def leftovers(folder: Path) -> list[str]:
 # ============================================================================ 1. signals
 def test_sigterm_mid_run_keeps_partial_and_the_earlier_run(tmp_path):
     """A real ``flexmb run`` process, SIGTERM from outside while it integrates (the progress bar on a
-    terminal shows it is): exit 143, results.partial.h5 with status 'interrupted' and the message naming the
+    terminal shows it is): exit 130, results.partial.h5 with status 'interrupted' and the message naming the
     signal, the earlier run's results.h5 (and every other file) byte-identical."""
     out = tmp_path / "run"
     short_run(out, "--no-plots")
@@ -101,7 +101,7 @@ def test_sigterm_mid_run_keeps_partial_and_the_earlier_run(tmp_path):
             proc.wait()
         os.close(master)
     err = seen.decode(errors="replace")
-    assert proc.returncode == 143, (proc.returncode, err)
+    assert proc.returncode == 130, (proc.returncode, err)
     assert "terminated by SIGTERM at t = " in err and "results.partial.h5" in err, err
     after = snapshot(out)
     assert {k: after[k] for k in before} == before                 # the earlier run, byte-identical
@@ -130,21 +130,32 @@ sys.exit(cli.main(sys.argv[2:]))
 """
 
 
-@pytest.mark.parametrize("signame,code", [("SIGHUP", 129), ("SIGINT", 130), ("SIGTERM", 143)])
-def test_every_stop_signal_keeps_the_partial_history(tmp_path, signame, code):
+@pytest.mark.parametrize("signame", ["SIGHUP", "SIGINT", "SIGTERM"])
+def test_every_stop_signal_keeps_the_partial_history(tmp_path, signame):
     """SIGHUP (a closed terminal), SIGINT and SIGTERM delivered at a known point of the integration (t > 0.01 s,
-    from its progress callback: deterministic, no timing): the same outcome for each, exit 128 + the signal."""
+    from its progress callback: deterministic, no timing): the same outcome for each, exit 130."""
     out = tmp_path / "run"
     sig = int(getattr(signal, signame))
     r = subprocess.run([sys.executable, "-c", _SELF_SIGNAL, str(sig), "run", SHAFT, "--out", str(out), "--quiet",
                         "--no-plots", "--no-animation", *LONG], env=ENV, capture_output=True, text=True, timeout=120)
-    assert r.returncode == code, (r.returncode, r.stderr)
+    assert r.returncode == 130, (r.returncode, r.stderr)
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
     partial = Results.load(out / "results.partial.h5")
     assert partial.status == "interrupted" and 0.01 <= partial.time_reached < 1.0   # the samples up to the signal
     assert not (out / "results.h5").exists()
     if signame != "SIGINT":
         assert f"terminated by {signame}" in partial.message and f"terminated by {signame}" in r.stderr
+
+
+def test_a_hangup_ignored_at_start_stays_ignored(tmp_path):
+    """Under ``nohup`` (SIGHUP ignored when flexmb starts) a hang-up does not stop the run: it completes."""
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-c", _SELF_SIGNAL, str(int(signal.SIGHUP)), "run", SHAFT, "--out", str(out),
+                        "--quiet", "--no-plots", "--no-animation", *LONG, "--set", "solver.t_end=0.03 s"], env=ENV,
+                       capture_output=True, text=True, timeout=120,
+                       preexec_fn=lambda: signal.signal(signal.SIGHUP, signal.SIG_IGN))
+    assert r.returncode == 0, r.stderr
+    assert Results.load(out / "results.h5").status == "complete"
 
 
 def test_a_signal_during_the_moves_is_held_until_the_directory_is_whole(tmp_path, monkeypatch):
