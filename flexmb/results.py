@@ -24,9 +24,14 @@ Layout of ``results.h5`` (README, "Command line, results, Python API"):
   ``warnings``, ``initial_consistency``, ``constraint_drift``, ``energy_note``,
   ``energy_quadrature_error``, ``method``, ``driven_joints``.
 
-Everything a viewer draws is in the file: no scenario needs to be re-read. ``Results.save`` writes to a
-temporary file in the target directory and renames it into place, so a file under the final name is
-always complete.
+Everything a viewer draws is in the file: no scenario needs to be re-read. ``Results.save`` builds the file in
+memory (HDF5's core driver), seals it (``SEAL_BYTES``: a user block with the SHA-256 and length of the rest) and
+writes it with ``flexmb.storage.atomic_write`` (a temporary file in the target directory renamed into place), so
+a file under the final name is always complete, and a full disk is an ``OSError`` of Python's own I/O.
+``Results.load`` checks the seal before HDF5 reads anything and raises ``flexmb.storage.ResultsError`` (one line
+naming the file) for a file it cannot trust; every name that becomes a group must be a plain name.
+Measured (400 000 samples, 160 MB, this machine under load): save 0.33 s before the seal, 0.8-1.1 s with it
+(the in-memory image, its copy, the SHA-256 0.1 s); load 0.08 s before, 0.2-0.4 s (reading and hashing the file).
 """
 from __future__ import annotations
 
@@ -40,9 +45,6 @@ import numpy as np
 from .storage import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
 
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
-LIBVER = ("v110", "latest")
-"""HDF5 file format of ``results.h5``: 1.10's, whose superblock and object headers carry checksums, so that
-damage shows as an error when read (HDF5 >= 1.10 reads it). The datasets carry Fletcher-32 checksums."""
 SEAL_BYTES = 512
 SEAL_MAGIC = "flexmb-results "
 """``results.h5`` starts with a 512-byte HDF5 user block, the seal: ``flexmb-results sha256=<hex> bytes=<n>``, the
@@ -273,7 +275,7 @@ class Results:
             # buffers' flush at close and can crash the process (seen: a segmentation fault on a full tmpfs)
             import uuid
             with h5py.File(f"flexmb-results-{uuid.uuid4().hex}.h5", "w", driver="core", backing_store=False,
-                           libver=LIBVER, userblock_size=SEAL_BYTES) as f:
+                           userblock_size=SEAL_BYTES) as f:
                 self._write_h5(f, h5py, __version__)
                 f.flush()
                 image = f.id.get_file_image()
@@ -308,7 +310,7 @@ class Results:
                 a[key] = json.dumps(self.extra[key])
         time = np.asarray(self.time, dtype=float)
         n = time.shape[0]
-        _ds(f, "time", data=time)
+        f.create_dataset("time", data=time)
 
         def strings(values):
             return np.array([str(v) for v in values], dtype=str_dt)
@@ -319,10 +321,10 @@ class Results:
             n_f = len(b.names)
             for key in ("q_f", "q_f_dot"):
                 data = np.asarray(getattr(b, key), dtype=float).reshape(n, n_f)
-                d = _ds(g, key, data=data)
+                d = g.create_dataset(key, data=data)
                 d.attrs.create("names", strings(b.names), dtype=str_dt)
-            _ds(g, "position", data=np.asarray(b.position, dtype=float).reshape(n, 3))
-            _ds(g, "rotation", data=np.asarray(b.rotation, dtype=float).reshape(n, 3, 3))
+            g.create_dataset("position", data=np.asarray(b.position, dtype=float).reshape(n, 3))
+            g.create_dataset("rotation", data=np.asarray(b.rotation, dtype=float).reshape(n, 3, 3))
             g.attrs["kind"] = b.kind
             g.attrs["length"] = float(b.length)
             g.attrs.create("coordinate_kinds", strings(b.coordinate_kinds), dtype=str_dt)
@@ -330,19 +332,19 @@ class Results:
             if b.drawing is not None:
                 dr = g.create_group("drawing")
                 for key in ("vertices", "normals", "colors", "shapes"):
-                    _ds(dr, key, data=np.asarray(getattr(b.drawing, key), float))
-                _ds(dr, "faces", data=np.asarray(b.drawing.faces, np.int64))
+                    dr.create_dataset(key, data=np.asarray(getattr(b.drawing, key), float))
+                dr.create_dataset("faces", data=np.asarray(b.drawing.faces, np.int64))
                 dr.attrs["supports"] = json.dumps([[list(map(float, p)), k] for p, k in b.drawing.supports])
                 dr.attrs["size"] = float(b.drawing.size)
         joints = f.create_group("joints", track_order=True)
         joint_types = self.extra.get("joint_types", {}) or {}
         for joint_name, jr in self.joints.items():
             g = joints.create_group(plain_name(joint_name, "results: joint name"))
-            _ds(g, "q", data=_rows(jr.q, n))
-            _ds(g, "v", data=_rows(jr.v, n))
+            g.create_dataset("q", data=_rows(jr.q, n))
+            g.create_dataset("v", data=_rows(jr.v, n))
             if jr.position is not None:
-                _ds(g, "position", data=np.asarray(jr.position, float).reshape(n, 3))
-                _ds(g, "rotation", data=np.asarray(jr.rotation, float).reshape(n, 3, 3))
+                g.create_dataset("position", data=np.asarray(jr.position, float).reshape(n, 3))
+                g.create_dataset("rotation", data=np.asarray(jr.rotation, float).reshape(n, 3, 3))
             jtype = jr.type or joint_types.get(joint_name, "")
             if jtype:
                 g.attrs["type"] = str(jtype)
@@ -352,24 +354,24 @@ class Results:
             g.attrs["child"] = jr.child
             _write_anchors(g, [jr.anchor] if jr.anchor is not None else [])
             if jr.driver_force is not None:
-                _ds(g, "driver_force", data=np.asarray(jr.driver_force, float).reshape(n))
+                g.create_dataset("driver_force", data=np.asarray(jr.driver_force, float).reshape(n))
         pts = f.create_group("points", track_order=True)
         for name, p in self.points.items():
             g = pts.create_group(plain_name(name, "results: point name"))
-            _ds(g, "position", data=np.asarray(p.position, float).reshape(n, 3))
-            _ds(g, "displacement", data=np.asarray(p.displacement, float).reshape(n, 3))
+            g.create_dataset("position", data=np.asarray(p.position, float).reshape(n, 3))
+            g.create_dataset("displacement", data=np.asarray(p.displacement, float).reshape(n, 3))
             g.attrs["body"] = p.body
             g.attrs["at"] = np.asarray(p.at, float)
         fg = f.create_group("forces", track_order=True)
         for name, fr in self.forces.items():
             g = fg.create_group(plain_name(name, "results: force element name"))
-            _ds(g, "force", data=np.asarray(fr.force, float).reshape(n, 3))
-            _ds(g, "torque", data=np.asarray(fr.torque, float).reshape(n, 3))
+            g.create_dataset("force", data=np.asarray(fr.force, float).reshape(n, 3))
+            g.create_dataset("torque", data=np.asarray(fr.torque, float).reshape(n, 3))
             for key in ("point1", "point2"):
                 if getattr(fr, key) is not None:
-                    _ds(g, key, data=np.asarray(getattr(fr, key), float).reshape(n, 3))
+                    g.create_dataset(key, data=np.asarray(getattr(fr, key), float).reshape(n, 3))
             if fr.joint_force is not None:
-                _ds(g, "joint_force", data=np.asarray(fr.joint_force, float).reshape(n))
+                g.create_dataset("joint_force", data=np.asarray(fr.joint_force, float).reshape(n))
             g.attrs["type"] = fr.type
             g.attrs.create("bodies", strings(fr.bodies), dtype=str_dt)
             g.attrs["joint"] = fr.joint
@@ -378,14 +380,14 @@ class Results:
         for name, cr in self.constraints.items():
             g = cg.create_group(plain_name(name, "results: constraint name"))
             for key in ("force", "torque", "point1", "point2"):
-                _ds(g, key, data=np.asarray(getattr(cr, key), float).reshape(n, 3))
+                g.create_dataset(key, data=np.asarray(getattr(cr, key), float).reshape(n, 3))
             g.attrs["type"] = cr.type
             g.attrs.create("bodies", strings(cr.bodies), dtype=str_dt)
             _write_anchors(g, cr.anchors)
         if self.energy is not None:
             eg = f.create_group("energy", track_order=True)
             for key in ENERGY_KEYS:
-                _ds(eg, key, data=np.asarray(self.energy[key], float).reshape(n))
+                eg.create_dataset(key, data=np.asarray(self.energy[key], float).reshape(n))
 
     @classmethod
     def load(cls, path) -> "Results":
@@ -558,12 +560,6 @@ class Results:
         return str(doc.get("description", "") or "") if isinstance(doc, dict) else ""
 
 
-def _ds(group, name: str, *, data):
-    """A dataset with a Fletcher-32 checksum: a flipped bit in its data makes reading it fail (a
-    ``ResultsError`` naming the file) instead of giving a wrong number."""
-    return group.create_dataset(name, data=data, fletcher32=True)
-
-
 def _write_anchors(g, anchors) -> None:
     if not anchors:
         return
@@ -572,8 +568,8 @@ def _write_anchors(g, anchors) -> None:
         h = ag.create_group(str(i))
         h.attrs["body"] = a.body
         h.attrs["at"] = np.asarray(a.at, float)
-        _ds(h, "shapes", data=np.asarray(a.shapes, float).reshape(3, -1))
-        _ds(h, "rotations", data=np.asarray(a.rotations, float).reshape(3, -1))
+        h.create_dataset("shapes", data=np.asarray(a.shapes, float).reshape(3, -1))
+        h.create_dataset("rotations", data=np.asarray(a.rotations, float).reshape(3, -1))
 
 
 def _read_anchors(g) -> list:

@@ -611,7 +611,8 @@ def _damaged(kind: str, good: bytes, tmp_path: Path) -> Path:
             f["data"] = np.arange(3)
     elif kind == "bit_flipped":                       # one bit in the middle of the shaft's q_f data
         with _h5(good, tmp_path) as f:
-            start = f["bodies/shaft/q_f"].id.get_chunk_info(0).byte_offset
+            ds = f["bodies/shaft/q_f"]
+            start = ds.id.get_offset() if ds.chunks is None else ds.id.get_chunk_info(0).byte_offset
         b = bytearray(good)
         b[start + 40] ^= 0x10
         path.write_bytes(bytes(b))
