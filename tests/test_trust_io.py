@@ -310,6 +310,27 @@ def test_real_read_only_and_full_file_systems(tmp_path):
     assert kept.is_relative_to(rescue) and Results.load(kept).status == "complete"
 
 
+def test_a_run_directory_in_a_read_only_parent_is_written_from_inside(tmp_path, monkeypatch):
+    """The run directory exists and can be written, its parent cannot (a mount point, a shared folder): the
+    outputs are staged inside the run directory instead of beside it, moved into place, nothing left over."""
+    from flexmb import output
+    out = tmp_path / "run"
+    short_run(out, "--no-plots", "--no-animation")
+    res = Results.load(out / "results.h5")
+    res.message = "again"
+    real_mkdtemp = tempfile.mkdtemp
+
+    def parent_read_only(*args, **kw):
+        if Path(kw.get("dir", "")) == tmp_path:
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS))
+        return real_mkdtemp(*args, **kw)
+
+    monkeypatch.setattr(tempfile, "mkdtemp", parent_read_only)
+    output.write_run(res, out, plots=False, animation=False)
+    assert Results.load(out / "results.h5").message == "again"
+    assert leftovers(tmp_path) == [] and sorted(p.name for p in out.iterdir()) == ["results.h5", "summary.json"]
+
+
 # ============================================================================ 3. plain names
 @pytest.mark.parametrize("field", ["bodies", "joints", "points", "forces", "constraints"])
 @pytest.mark.parametrize("name", ["a/b", "..", ".", "../../escape", ""])
