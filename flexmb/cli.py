@@ -325,13 +325,15 @@ def _check_out_dir(sc, out_dir) -> None:
     probe) or its file system has clearly less room than the results need (the output histories once, from
     ``flexmb.budget.memory_estimate``, plus ``OUTPUT_MARGIN_BYTES``)."""
     from .storage import check_writable
-    need = None
+    check_writable(out_dir, what="the results")            # the write probe
+    budget = importlib.import_module("flexmb.budget")
     try:
-        budget = importlib.import_module("flexmb.budget")
-        need = budget.memory_estimate(sc).outputs / budget.COPIES + OUTPUT_MARGIN_BYTES
-    except Exception:  # noqa: BLE001 - the estimate only sizes the check; the run's own check refuses a bad one
-        need = None
-    check_writable(out_dir, need_bytes=need, what="the results")
+        estimate = budget.memory_estimate(sc)
+    except Exception:  # noqa: BLE001 - the estimate only sizes the check; the run's own checks refuse a bad one
+        return
+    # a run that cannot fit in memory is refused for that first (its own message, as the run would give it)
+    budget.check_memory(sc)
+    check_writable(out_dir, need_bytes=estimate.outputs / budget.COPIES + OUTPUT_MARGIN_BYTES, what="the results")
 
 
 def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
