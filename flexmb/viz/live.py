@@ -5,8 +5,9 @@ from port 6000, the web server from port 7000), started by this module's own ent
 flexmb.viz.live --host ADDRESS``) rather than meshcat's, whose web server listens on every interface
 (0.0.0.0 and [::]) while printing 127.0.0.1: here the web server listens on ``host`` only (127.0.0.1 unless
 ``flexmb view --host`` says otherwise, with a warning), and the ZMQ socket that accepts scene commands always
-on 127.0.0.1. It runs as a child process so that it can be made to die with us: on Linux it gets ``PR_SET_PDEATHSIG`` (SIGTERM when this process dies,
-even by SIGKILL), and ``MeshcatServer.stop`` (also run at exit) terminates it and waits.
+on 127.0.0.1. It runs as a child process so that it can be made to die with us: on Linux it gets
+``PR_SET_PDEATHSIG`` (SIGTERM when this process dies, even by SIGKILL), and ``MeshcatServer.stop`` (also run at
+exit) terminates it and waits.
 ``meshcat.Visualizer(zmq_url=...)`` connects to it; the scene's commands
 (``flexmb.viz.scene.build_scene``) are sent in order. The server replays its scene tree to every
 browser that connects, walking it in insertion order; the animation is stored under a key created
