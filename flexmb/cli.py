@@ -8,8 +8,7 @@ kept in a rescue folder that is named; a results file that cannot be read); 3 th
 SIGTERM or SIGHUP, handled alike (as ``flexmb sweep`` does): what the integration reached is kept in
 ``results.partial.h5`` with status 'interrupted' (its message names the signal) and an earlier run's
 ``results.h5`` is left as it was; a signal that was ignored when flexmb started (``nohup``) stays ignored.
-No traceback is printed unless
-``--debug``.
+No traceback is printed unless ``--debug``.
 
 The scenario loader and the engine are reached through :func:`load_scenario` and
 :func:`run_simulation` below, looked up at call time (so tests can monkeypatch them).
@@ -344,9 +343,9 @@ def _run_with(args, sc, out_dir, outputs, plots: bool, plotter) -> int:
         results = run_simulation(sc, bar)
         bar.clear()
         _annotate(results, sc)
+        _notes(results)
         if results.status == "interrupted":
             return _interrupted(results, out_dir)
-        _notes(results)
         report: dict = {}
         try:
             files = write_run(
