@@ -24,22 +24,33 @@ Layout of ``results.h5`` (README, "Command line, results, Python API"):
   ``warnings``, ``initial_consistency``, ``constraint_drift``, ``energy_note``,
   ``energy_quadrature_error``, ``method``, ``driven_joints``.
 
-Everything a viewer draws is in the file: no scenario needs to be re-read. ``Results.save`` writes to a
-temporary file in the target directory and renames it into place, so a file under the final name is
-always complete.
+Everything a viewer draws is in the file: no scenario needs to be re-read. ``Results.save`` builds the file in
+memory (HDF5's core driver), seals it (``SEAL_BYTES``: a user block with the SHA-256 and length of the rest) and
+writes it with ``flexmb.storage.atomic_write`` (a temporary file in the target directory renamed into place), so
+a file under the final name is always complete, and a full disk is an ``OSError`` of Python's own I/O.
+``Results.load`` checks the seal before HDF5 reads anything and raises ``flexmb.storage.ResultsError`` (one line
+naming the file) for a file it cannot trust; every name that becomes a group must be a plain name.
+Measured (400 000 samples, 160 MB, this machine under load): save 0.33 s before the seal, 0.8-1.1 s with it
+(the in-memory image, its copy, the SHA-256 0.1 s); load 0.08 s before, 0.2-0.4 s (reading and hashing the file).
 """
 from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .storage import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
+
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
+SEAL_BYTES = 512
+SEAL_MAGIC = "flexmb-results "
+"""``results.h5`` starts with a 512-byte HDF5 user block, the seal: ``flexmb-results sha256=<hex> bytes=<n>``, the
+SHA-256 and length of everything after it, written once the file is complete. ``Results.load`` checks it before
+HDF5 reads anything: a damaged file is refused whole, never parsed (HDF5 can loop forever on a damaged global
+heap, or read a damaged group as absent), and no flipped bit reads as a wrong number or name."""
 # ``Results.extra`` entries the file keeps (JSON texts in root attributes)
 _EXTRA_KEYS = ("initial_consistency", "constraint_drift", "energy_note", "energy_quadrature_error", "method", "exact_frame",
                "driven_joints", "work_estimate", "bodies_built")
@@ -53,39 +64,6 @@ def _rows(a, n: int) -> np.ndarray:
     if a.size == 0:
         return a.reshape(n, 0)
     return a.reshape(n, -1)
-
-
-def default_file_mode() -> int:
-    """0666 less the process umask: the mode ``open()`` would give a new file."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-def atomic_write(path, write, *, mode: str = "wb") -> Path:
-    """Write a file through ``write(file_object_or_path)`` under a temporary name in the same directory
-    (created if missing), flush it to disk and rename it into place; on any error the temporary file
-    is removed and an existing file at ``path`` is left as it was. ``mode``: 'wb'/'w' (write gets an
-    open file) or 'path' (write gets the temporary path, e.g. for h5py)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
-        os.chmod(tmp, default_file_mode())    # mkstemp makes 0600; a results file is a normal file
-        if mode == "path":
-            write(tmp)
-        else:
-            with open(tmp, mode, **({"encoding": "utf-8"} if "b" not in mode else {})) as f:
-                write(f)
-        with open(tmp, "rb") as fh:            # the data reaches the disk before the rename
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
 
 
 @dataclass
@@ -289,10 +267,29 @@ class Results:
 
         from ._version import __version__
 
-        def write(tmp):
-            with h5py.File(tmp, "w") as f:
+        self._check_names()
+
+        def write(fh):
+            # the file is built in memory (HDF5's core driver) and written to disk by Python's own I/O: a full
+            # disk is then an OSError like any other, where HDF5 writing to a full disk itself fails in its
+            # buffers' flush at close and can crash the process (seen: a segmentation fault on a full tmpfs)
+            import uuid
+            with h5py.File(f"flexmb-results-{uuid.uuid4().hex}.h5", "w", driver="core", backing_store=False,
+                           userblock_size=SEAL_BYTES) as f:
                 self._write_h5(f, h5py, __version__)
-        return atomic_write(path, write, mode="path")
+                f.flush()
+                image = f.id.get_file_image()
+            fh.write(_seal_head(image))
+            fh.write(image)
+        return atomic_write(path, write, mode="wb")
+
+    def _check_names(self) -> None:
+        """Every name that becomes an HDF5 group is a plain name (``flexmb.storage.plain_name``), checked before
+        anything is written: a name with '/' would put its data outside its group."""
+        for what, names in (("body", self.bodies), ("joint", self.joints), ("point", self.points),
+                            ("force element", self.forces), ("constraint", self.constraints)):
+            for name in names:
+                plain_name(name, f"results: {what} name")
 
     def _write_h5(self, f, h5py, version: str) -> None:
         str_dt = h5py.string_dtype()
@@ -320,7 +317,7 @@ class Results:
 
         bodies = f.create_group("bodies", track_order=True)   # keep the given order
         for body_name, b in self.bodies.items():
-            g = bodies.create_group(body_name)
+            g = bodies.create_group(plain_name(body_name, "results: body name"))
             n_f = len(b.names)
             for key in ("q_f", "q_f_dot"):
                 data = np.asarray(getattr(b, key), dtype=float).reshape(n, n_f)
@@ -342,7 +339,7 @@ class Results:
         joints = f.create_group("joints", track_order=True)
         joint_types = self.extra.get("joint_types", {}) or {}
         for joint_name, jr in self.joints.items():
-            g = joints.create_group(joint_name)
+            g = joints.create_group(plain_name(joint_name, "results: joint name"))
             g.create_dataset("q", data=_rows(jr.q, n))
             g.create_dataset("v", data=_rows(jr.v, n))
             if jr.position is not None:
@@ -360,14 +357,14 @@ class Results:
                 g.create_dataset("driver_force", data=np.asarray(jr.driver_force, float).reshape(n))
         pts = f.create_group("points", track_order=True)
         for name, p in self.points.items():
-            g = pts.create_group(name)
+            g = pts.create_group(plain_name(name, "results: point name"))
             g.create_dataset("position", data=np.asarray(p.position, float).reshape(n, 3))
             g.create_dataset("displacement", data=np.asarray(p.displacement, float).reshape(n, 3))
             g.attrs["body"] = p.body
             g.attrs["at"] = np.asarray(p.at, float)
         fg = f.create_group("forces", track_order=True)
         for name, fr in self.forces.items():
-            g = fg.create_group(name)
+            g = fg.create_group(plain_name(name, "results: force element name"))
             g.create_dataset("force", data=np.asarray(fr.force, float).reshape(n, 3))
             g.create_dataset("torque", data=np.asarray(fr.torque, float).reshape(n, 3))
             for key in ("point1", "point2"):
@@ -381,7 +378,7 @@ class Results:
             _write_anchors(g, fr.anchors)
         cg = f.create_group("constraints", track_order=True)
         for name, cr in self.constraints.items():
-            g = cg.create_group(name)
+            g = cg.create_group(plain_name(name, "results: constraint name"))
             for key in ("force", "torque", "point1", "point2"):
                 g.create_dataset(key, data=np.asarray(getattr(cr, key), float).reshape(n, 3))
             g.attrs["type"] = cr.type
@@ -394,9 +391,86 @@ class Results:
 
     @classmethod
     def load(cls, path) -> "Results":
-        """Read a ``results.h5`` (or ``results.partial.h5``) written by :meth:`save`."""
-        import h5py
+        """Read a ``results.h5`` (or ``results.partial.h5``) written by :meth:`save`.
 
+        Raises ``flexmb.storage.ResultsError`` (one line naming the file: what was expected, what was found) for
+        a missing, empty, truncated, damaged (a checksum that does not match) or foreign file, or one whose
+        histories do not have one row per output time."""
+        path = Path(path)
+        if not path.exists():
+            raise ResultsError(path, "expected a flexmb results file, got no file there")
+        if not path.is_file():
+            raise ResultsError(path, "expected a flexmb results file, got a folder or a special file")
+        size = path.stat().st_size
+        if size == 0:
+            raise ResultsError(path, "expected a flexmb results file (HDF5), got an empty file (0 bytes)")
+        _check_seal(path, size)               # before HDF5 parses a byte of it
+        import h5py
+        try:
+            hdf5 = h5py.is_hdf5(str(path))
+        except Exception:  # noqa: BLE001 - an unreadable file is said below
+            hdf5 = False
+        if not hdf5:
+            raise ResultsError(path, f"expected a flexmb results file (HDF5), got a file that is not HDF5 "
+                                     f"({size} bytes; truncated at its start, or another format)")
+        try:
+            with h5py.File(path, "r") as f:
+                if "time" not in f or "flexmb_version" not in f.attrs:
+                    raise ResultsError(path, "expected a results file written by flexmb (a 'time' dataset and "
+                                             "a 'flexmb_version' attribute), got another HDF5 file")
+                res = cls._read_h5(f, h5py)
+            res._check_rows()
+        except ResultsError:
+            raise
+        except _RowMismatch as exc:
+            raise ResultsError(path, f"expected one row per output time in every history, got {exc}; the file "
+                                     "is damaged or not flexmb's") from None
+        except Exception as exc:  # noqa: BLE001 - whatever a damaged file makes h5py raise is said in one line
+            raise ResultsError(path, f"expected a complete flexmb results file ({size} bytes), got one that "
+                                     f"cannot be read ({_read_problem(exc)}): truncated or damaged; run the "
+                                     "scenario again") from None
+        return res
+
+    def _check_rows(self) -> None:
+        """``_RowMismatch`` (a ``ValueError``) naming the first history whose shape does not fit the output
+        times."""
+        n = len(self.time)
+
+        def need(where, a, *tail):
+            if a is None:
+                return
+            shape = np.shape(a)
+            if len(shape) != 1 + len(tail) or shape[0] != n or any(t is not None and s != t
+                                                                    for s, t in zip(shape[1:], tail)):
+                want = "(" + ", ".join([str(n)] + ["*" if t is None else str(t) for t in tail]) + ")"
+                raise _RowMismatch(f"shape {shape} in '{where}' for {n} output times (expected {want})")
+
+        if np.ndim(self.time) != 1:
+            raise _RowMismatch(f"shape {np.shape(self.time)} in 'time' (expected one dimension)")
+        for name, b in self.bodies.items():
+            need(f"bodies/{name}/q_f", b.q_f, len(b.names))
+            need(f"bodies/{name}/q_f_dot", b.q_f_dot, len(b.names))
+            need(f"bodies/{name}/position", b.position, 3)
+            need(f"bodies/{name}/rotation", b.rotation, 3, 3)
+        for name, j in self.joints.items():
+            need(f"joints/{name}/q", j.q, None)
+            need(f"joints/{name}/v", j.v, None)
+            need(f"joints/{name}/position", j.position, 3)
+            need(f"joints/{name}/rotation", j.rotation, 3, 3)
+            need(f"joints/{name}/driver_force", j.driver_force)
+        for name, p in self.points.items():
+            need(f"points/{name}/position", p.position, 3)
+            need(f"points/{name}/displacement", p.displacement, 3)
+        for group, items in (("forces", self.forces), ("constraints", self.constraints)):
+            for name, e in items.items():
+                for key in ("force", "torque", "point1", "point2"):
+                    need(f"{group}/{name}/{key}", getattr(e, key), 3)
+                need(f"{group}/{name}/joint_force", getattr(e, "joint_force", None))
+        for key, e in (self.energy or {}).items():
+            need(f"energy/{key}", e)
+
+    @classmethod
+    def _read_h5(cls, f, h5py) -> "Results":
         def text(value, default=""):
             if value is None:
                 return default
@@ -408,68 +482,67 @@ class Results:
         def js(value, default):
             return default if value is None else json.loads(text(value))
 
-        with h5py.File(path, "r") as f:
-            a = f.attrs
-            time = f["time"][()]
-            bodies: dict[str, BodyResult] = {}
-            for body_name, g in f.get("bodies", {}).items():
-                drawing = None
-                if "drawing" in g:
-                    dr = g["drawing"]
-                    drawing = Drawing(dr["vertices"][()], dr["faces"][()], dr["normals"][()],
-                                      dr["colors"][()], dr["shapes"][()],
-                                      [(np.array(p, float), k) for p, k in js(dr.attrs.get("supports"), [])],
-                                      float(dr.attrs.get("size", 0.0)))
-                bodies[body_name] = BodyResult(
-                    names=texts(g["q_f"].attrs.get("names", [])), q_f=g["q_f"][()], q_f_dot=g["q_f_dot"][()],
-                    position=g["position"][()], rotation=g["rotation"][()],
-                    kind=text(g.attrs.get("kind"), "flexible"), length=float(g.attrs.get("length", 0.0)),
-                    coordinate_kinds=texts(g.attrs.get("coordinate_kinds")),
-                    coordinate_directions=texts(g.attrs.get("coordinate_directions")), drawing=drawing)
-            joints: dict[str, JointResult] = {}
-            joint_types: dict[str, str] = {}
-            for joint_name, g in f.get("joints", {}).items():
-                jt = text(g.attrs.get("type"))
-                joints[joint_name] = JointResult(
-                    q=g["q"][()], v=g["v"][()],
-                    position=g["position"][()] if "position" in g else None,
-                    rotation=g["rotation"][()] if "rotation" in g else None,
-                    type=jt, axis=np.asarray(g.attrs["axis"], float) if "axis" in g.attrs else None,
-                    parent=text(g.attrs.get("parent")), child=text(g.attrs.get("child")),
-                    anchor=(_read_anchors(g) or [None])[0],
-                    driver_force=g["driver_force"][()] if "driver_force" in g else None)
-                if jt:
-                    joint_types[joint_name] = jt
-            points = {name: PointResult(text(g.attrs.get("body")), np.asarray(g.attrs.get("at"), float),
-                                        g["position"][()], g["displacement"][()])
-                      for name, g in f.get("points", {}).items()}
-            forces = {}
-            for name, g in f.get("forces", {}).items():
-                forces[name] = ForceResult(
-                    text(g.attrs.get("type")), g["force"][()], g["torque"][()],
-                    g["point1"][()] if "point1" in g else None, g["point2"][()] if "point2" in g else None,
-                    g["joint_force"][()] if "joint_force" in g else None, texts(g.attrs.get("bodies")),
-                    text(g.attrs.get("joint")), tuple(_read_anchors(g)))
-            constraints = {name: ConstraintResult(text(g.attrs.get("type")), g["force"][()], g["torque"][()],
-                                                  g["point1"][()], g["point2"][()],
-                                                  tuple(texts(g.attrs.get("bodies"))), tuple(_read_anchors(g)))
-                           for name, g in f.get("constraints", {}).items()}
-            energy = ({k: f["energy"][k][()] for k in ENERGY_KEYS} if "energy" in f else None)
-            extra = {"joint_types": joint_types} if joint_types else {}
-            extra["flexmb_version"] = text(a.get("flexmb_version"))
-            if a.get("description") is not None:
-                extra["description"] = text(a.get("description"))
-            for key in _EXTRA_KEYS:
-                if key in a:
-                    extra[key] = js(a[key], None)
-            return cls(
-                name=text(a.get("name")), time=time, bodies=bodies, joints=joints,
-                scenario_yaml=text(a.get("scenario")), status=text(a.get("status"), "complete"),
-                message=text(a.get("message")), steps=int(a.get("steps", 0)),
-                rhs_evaluations=int(a.get("rhs_evaluations", 0)),
-                wall_time_s=float(a.get("wall_time_s", 0.0)), t_end=float(a.get("t_end", 0.0)),
-                extra=extra, points=points, forces=forces, constraints=constraints, energy=energy,
-                warnings=list(js(a.get("warnings"), [])))
+        a = f.attrs
+        time = f["time"][()]
+        bodies: dict[str, BodyResult] = {}
+        for body_name, g in _get(f, "bodies", {}).items():
+            drawing = None
+            if "drawing" in g:
+                dr = g["drawing"]
+                drawing = Drawing(dr["vertices"][()], dr["faces"][()], dr["normals"][()],
+                                  dr["colors"][()], dr["shapes"][()],
+                                  [(np.array(p, float), k) for p, k in js(_get(dr.attrs, "supports"), [])],
+                                  float(_get(dr.attrs, "size", 0.0)))
+            bodies[body_name] = BodyResult(
+                names=texts(_get(g["q_f"].attrs, "names", [])), q_f=g["q_f"][()], q_f_dot=g["q_f_dot"][()],
+                position=g["position"][()], rotation=g["rotation"][()],
+                kind=text(_get(g.attrs, "kind"), "flexible"), length=float(_get(g.attrs, "length", 0.0)),
+                coordinate_kinds=texts(_get(g.attrs, "coordinate_kinds")),
+                coordinate_directions=texts(_get(g.attrs, "coordinate_directions")), drawing=drawing)
+        joints: dict[str, JointResult] = {}
+        joint_types: dict[str, str] = {}
+        for joint_name, g in _get(f, "joints", {}).items():
+            jt = text(_get(g.attrs, "type"))
+            joints[joint_name] = JointResult(
+                q=g["q"][()], v=g["v"][()],
+                position=g["position"][()] if "position" in g else None,
+                rotation=g["rotation"][()] if "rotation" in g else None,
+                type=jt, axis=np.asarray(g.attrs["axis"], float) if "axis" in g.attrs else None,
+                parent=text(_get(g.attrs, "parent")), child=text(_get(g.attrs, "child")),
+                anchor=(_read_anchors(g) or [None])[0],
+                driver_force=g["driver_force"][()] if "driver_force" in g else None)
+            if jt:
+                joint_types[joint_name] = jt
+        points = {name: PointResult(text(_get(g.attrs, "body")), np.asarray(_get(g.attrs, "at"), float),
+                                    g["position"][()], g["displacement"][()])
+                  for name, g in _get(f, "points", {}).items()}
+        forces = {}
+        for name, g in _get(f, "forces", {}).items():
+            forces[name] = ForceResult(
+                text(_get(g.attrs, "type")), g["force"][()], g["torque"][()],
+                g["point1"][()] if "point1" in g else None, g["point2"][()] if "point2" in g else None,
+                g["joint_force"][()] if "joint_force" in g else None, texts(_get(g.attrs, "bodies")),
+                text(_get(g.attrs, "joint")), tuple(_read_anchors(g)))
+        constraints = {name: ConstraintResult(text(_get(g.attrs, "type")), g["force"][()], g["torque"][()],
+                                              g["point1"][()], g["point2"][()],
+                                              tuple(texts(_get(g.attrs, "bodies"))), tuple(_read_anchors(g)))
+                       for name, g in _get(f, "constraints", {}).items()}
+        energy = ({k: f["energy"][k][()] for k in ENERGY_KEYS} if "energy" in f else None)
+        extra = {"joint_types": joint_types} if joint_types else {}
+        extra["flexmb_version"] = text(_get(a, "flexmb_version"))
+        if _get(a, "description") is not None:
+            extra["description"] = text(_get(a, "description"))
+        for key in _EXTRA_KEYS:
+            if key in a:
+                extra[key] = js(a[key], None)
+        return cls(
+            name=text(_get(a, "name")), time=time, bodies=bodies, joints=joints,
+            scenario_yaml=text(_get(a, "scenario")), status=text(_get(a, "status"), "complete"),
+            message=text(_get(a, "message")), steps=int(_get(a, "steps", 0)),
+            rhs_evaluations=int(_get(a, "rhs_evaluations", 0)),
+            wall_time_s=float(_get(a, "wall_time_s", 0.0)), t_end=float(_get(a, "t_end", 0.0)),
+            extra=extra, points=points, forces=forces, constraints=constraints, energy=energy,
+            warnings=list(js(_get(a, "warnings"), [])))
 
     @property
     def description(self) -> str:
@@ -509,6 +582,73 @@ def _read_anchors(g) -> list:
         out.append(Anchor(body.decode() if isinstance(body, bytes) else str(body), np.asarray(h.attrs["at"], float),
                           h["shapes"][()], h["rotations"][()]))
     return out
+
+
+def _file_digest(path, start: int) -> tuple[str, int]:
+    """(SHA-256 hex, length) of the bytes of ``path`` from ``start`` on."""
+    import hashlib
+    h, n = hashlib.sha256(), 0
+    with open(path, "rb") as f:
+        f.seek(start)
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+            n += len(block)
+    return h.hexdigest(), n
+
+
+def _seal_head(image: bytes) -> bytes:
+    """The ``SEAL_BYTES`` user block that seals the HDF5 file image ``image`` (what follows it on disk)."""
+    import hashlib
+    head = f"{SEAL_MAGIC}sha256={hashlib.sha256(image).hexdigest()} bytes={len(image)}\n".encode("ascii")
+    return head.ljust(SEAL_BYTES, b"\0")
+
+
+def _seal(path) -> None:
+    """(Re)write the seal of the HDF5 file ``path`` (one with a ``SEAL_BYTES`` user block) for its bytes now."""
+    digest, n = _file_digest(path, SEAL_BYTES)
+    head = f"{SEAL_MAGIC}sha256={digest} bytes={n}\n".encode("ascii")
+    with open(path, "r+b") as f:
+        f.write(head.ljust(SEAL_BYTES, b"\0"))
+
+
+def _check_seal(path, size: int) -> None:
+    """``ResultsError`` if ``path`` carries a seal its bytes do not match (nothing to check without one: a file
+    of an earlier flexmb)."""
+    import re
+    with open(path, "rb") as f:
+        head = f.read(SEAL_BYTES)
+    m = re.match(rb"flexmb-results sha256=([0-9a-f]{64}) bytes=(\d+)\n", head)
+    if m is None:
+        if head.startswith(SEAL_MAGIC.encode()):
+            raise ResultsError(path, "expected the seal at its start intact, got a damaged one: its bytes changed "
+                                     "after it was written; run the scenario again")
+        return
+    want = int(m.group(2))
+    have = size - SEAL_BYTES
+    if have != want:
+        raise ResultsError(path, f"expected {want + SEAL_BYTES} bytes (its length when written), got {size}: "
+                                 f"{'truncated' if have < want else 'bytes added'}; run the scenario again")
+    if _file_digest(path, SEAL_BYTES)[0] != m.group(1).decode():
+        raise ResultsError(path, "expected bytes matching the checksum written with them, got others: a checksum "
+                                 "does not match, its bytes changed after it was written; run the scenario again")
+
+
+def _get(mapping, key, default=None):
+    """``mapping[key]`` if the key is there, else ``default``; unlike h5py's ``get`` (``Mapping.get``), an
+    object that is there but cannot be read (a damaged header) raises instead of reading as absent."""
+    return mapping[key] if key in mapping else default
+
+
+class _RowMismatch(ValueError):
+    """A history of a results file whose rows are not the output times'."""
+
+
+def _read_problem(exc: BaseException) -> str:
+    """What went wrong reading a damaged file, in a few words."""
+    text = " ".join(str(exc).split())
+    if "filter" in text.lower() or "checksum" in text.lower():
+        return "a checksum does not match: its bytes changed after it was written"
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 def _finite(x) -> float | None:
