@@ -144,6 +144,7 @@ def preflight(scenario: Scenario):
     state, the problem, the integrator that will run and the work estimate. Returns (model, y0,
     consistency, problem, method, work); ``flexmb check --build`` and ``simulate`` share it."""
     from .budget import check_memory, check_work, work_estimate
+    started = time.perf_counter()
     check_memory(scenario)
     model, y0, consistency = prepare(scenario)
     if not model.fast_prescribed:
@@ -154,7 +155,8 @@ def preflight(scenario: Scenario):
     if method == "generalized_alpha" and not model.second_order_form:
         raise ModelError("solver.method: generalized_alpha needs configuration rates equal to velocities; "
                          "free (free-flyer) joints use quaternions: use method: dop853")
-    work = check_work(work_estimate(model, problem, scenario, method=method), scenario.source)
+    work = check_work(work_estimate(model, problem, scenario, method=method, built_s=time.perf_counter() - started),
+                      scenario.source, model)
     return model, y0, consistency, problem, method, work
 
 
@@ -171,8 +173,8 @@ def simulate(scenario: Scenario, *, progress=None) -> Results:
     sv = scenario.solver
     t_out = output_times(sv.t_end, sv.output_step)
     if progress is not None and hasattr(progress, "estimate"):
-        progress.estimate = f"est. >= {work.steps:.2g} steps"
-        if work.seconds > WARN_S and hasattr(progress, "notice"):
+        progress.estimate = f"est. {work.steps:.2g} steps, {work.run_seconds:.2g} s"
+        if work.run_seconds > WARN_S and hasattr(progress, "notice"):
             progress.notice(f"this run will take long: {work.describe()}")
     res = integrate(problem, t_out, method=method, rtol=sv.rtol, atol=sv.atol, progress=progress,
                     step=sv.step, rho_inf=sv.rho_inf)
@@ -211,9 +213,8 @@ def simulate(scenario: Scenario, *, progress=None) -> Results:
         t_end=sv.t_end, extra=extra, points=points, forces=forces, constraints=constraints,
         energy=energy)
     out.warnings = small_deflection_warnings(model, out)
-    out.extra["work_estimate"] = {"steps_at_least": work.steps, "fastest_rad_s": work.omega, "fastest": work.what,
-                                  "rhs_us": work.rhs_s * 1e6, "seconds_at_least": work.seconds}
-    if work.seconds > WARN_S:
+    out.extra["work_estimate"] = work.as_dict()
+    if work.run_seconds > WARN_S:
         out.warnings.append(f"the run was estimated to need {work.describe()}")
     if model.n_constraints and consistency.position_change + consistency.velocity_change > 0:
         out.extra["consistency_message"] = consistency.describe()
