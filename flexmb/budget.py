@@ -68,8 +68,10 @@ PROBE_STEPS = 40
 step-size controller has found its step)."""
 PROBE_MIN_STEPS = 8
 """Steps the probe takes whatever they cost (fewer tell nothing of the controller's step)."""
-PROBE_WALL_S = 0.3
-"""The probe stops after this wall time once it has ``PROBE_MIN_STEPS`` steps (s)."""
+PROBE_CPU_S = 1.0
+"""The probe stops after this much processor time once it has ``PROBE_MIN_STEPS`` steps (s): only models whose
+steps cost 25 ms or more reach it (the shipped ones take 0.3-8 ms), so that the probe, and the step count it
+gives, do not depend on the machine's load."""
 DENSE_JACOBIAN = 400
 """Largest state for a dense Jacobian and all its eigenvalues; beyond it the largest one by Arnoldi
 iteration on Jacobian-vector products."""
@@ -461,7 +463,7 @@ def _reference_work() -> float:
     return acc
 
 
-def machine_speed(repeats: int = 9) -> float:
+def machine_speed(repeats: int = 7) -> float:
     """This machine's processor time for a unit of work relative to the calibration machine's (> 1: slower):
     the median of ``repeats`` processor-time measurements of ``_reference_work`` (processor time: what other
     processes take of the machine does not count here, see ``contention``)."""
@@ -495,13 +497,13 @@ def _probe(problem, t_out: np.ndarray, method: str, sv, y0=None) -> Probe | None
     own integrator and tolerances; None if nothing could be learnt (a failure at the first step)."""
     from .solve.integrate import integrate
     ts, ws = [], []
-    t0 = time.perf_counter()
+    t0 = _cpu()
     stopped = []
 
     def progress(t, t_end):
         ts.append(float(t))
         ws.append(_cpu())
-        if len(ts) >= PROBE_STEPS or (len(ts) >= PROBE_MIN_STEPS and time.perf_counter() - t0 > PROBE_WALL_S):
+        if len(ts) >= PROBE_STEPS or (len(ts) >= PROBE_MIN_STEPS and ws[-1] - t0 > PROBE_CPU_S):
             stopped.append(True)
             raise _ProbeDone
 
@@ -550,7 +552,7 @@ def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale
         cost = []
         for m in (min(len(t_out), 17), min(len(t_out), 129)):
             best = math.inf
-            for _ in range(3):
+            for _ in range(2):
                 t0 = _cpu()
                 integrate(problem, t_out[:m], method="exact")
                 best = min(best, _cpu() - t0)
@@ -608,9 +610,10 @@ def _rhs_seconds(problem, budget: float = 0.02) -> float:
     return float(np.median(times))
 
 
-OUTPUT_PROBE = (8, 40)
-"""Samples the measurements are run on first (imports, the bodies' drawings) and then timed on; their cost
-per sample scales to the run's samples (within 1.5x of the shipped scenarios' full measurements)."""
+OUTPUT_PROBE = (8, 48)
+"""Samples the measurements are timed on (after a first call: imports, the bodies' drawings): the difference
+gives the cost per sample, the rest the fixed part (within 2x of the shipped scenarios' full measurements,
+where the cost per sample at 48 samples alone is up to 5x too high)."""
 
 
 def _outputs(model, problem, scenario, t_out: np.ndarray, speed: float) -> tuple[dict, dict]:
@@ -622,10 +625,20 @@ def _outputs(model, problem, scenario, t_out: np.ndarray, speed: float) -> tuple
     k1, k2 = OUTPUT_PROBE
     Y = np.tile(np.asarray(problem.y0, float), (min(n, k2), 1))
     with np.errstate(all="ignore"):
-        collect(model, t_out[:min(n, k1)], Y[:min(n, k1)])         # the first call: imports, caches
-        t0 = _cpu()
-        bodies = collect(model, t_out[:min(n, k2)], Y[:min(n, k2)])[0]
-        measure_s = (_cpu() - t0) * n / min(n, k2)
+        bodies = collect(model, t_out[:min(n, k1)], Y[:min(n, k1)])[0]     # the first call: imports, caches
+
+        def timed(k):
+            best = math.inf
+            for _ in range(2):
+                t0 = _cpu()
+                collect(model, t_out[:k], Y[:k])
+                best = min(best, _cpu() - t0)
+            return best
+        if n <= k2:
+            measure_s = timed(n)
+        else:
+            c1, c2 = timed(k1), timed(k2)
+            measure_s = c1 + max(c2 - c1, 0.0) / (k2 - k1) * (n - k1)
     drawn = {name: int(b.drawing.vertices.shape[0]) for name, b in bodies.items()
              if b.drawing is not None and b.q_f.shape[1]}
     mem = memory_estimate(scenario, drawn)
@@ -691,7 +704,14 @@ class WorkEstimate:
     memory: MemoryEstimate | None = None
     limit: float = MAX_WALL_S  # s, the wall-time limit the run is held to
     limit_given: bool = False  # the scenario set it (solver.max_wall_time)
+    contention: float = 1.0    # wall time per processor second measured over the estimate (``contention``)
     rtol: float = 0.0          # the run's relative tolerance
+
+    @property
+    def cpu_seconds(self) -> float:
+        """The integration in processor seconds of one thread (what the estimate measures; stable from one call
+        to the next whatever the machine's load)."""
+        return self.seconds / self.contention
 
     @property
     def run_seconds(self) -> float:
@@ -786,7 +806,7 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
         out_parts, mem = _outputs(model, problem, scenario, t_out, speed)
         est.memory = mem
     wall, cpu = time.perf_counter() - t_start, _cpu() - c_start
-    load = contention(wall, cpu)
+    load = est.contention = contention(wall, cpu)
     est.seconds = cpu_s * load
     est.rhs_s = rhs_s * load
     if outputs and math.isfinite(cpu_s):
@@ -801,22 +821,32 @@ def contention(wall: float, cpu: float) -> float:
     return min(max(wall / cpu, 1.0), 8.0) if cpu > 0 else 1.0
 
 
+def _stiff(est: WorkEstimate) -> bool:
+    """Whether the run would exceed its limit even at the longest stable step of an explicit method: its fastest
+    time scale, not the accuracy asked, is then what to change."""
+    if est.method in ("exact", "generalized_alpha") or not est.steps:
+        return False
+    return est.steps_at_least * (est.seconds / est.steps) > est.limit
+
+
 def _remedy(est: WorkEstimate, model) -> str:
     """What to change, for a run that would take too long (after 'expected ')."""
     s = est.scale
     limit = f"a higher solver.max_wall_time (now {_duration(est.limit)})"
     implicit = ("solver.method: generalized_alpha with a step (implicit: its step is not held by the stiffness)"
                 if model is not None and model.second_order_form else "")
-    alternatives = ", ".join(x for x in (implicit, limit) if x)
+    alternatives = " or ".join(x for x in (implicit, limit) if x)
     if est.method == "generalized_alpha":
-        return f"a longer solver.step, a shorter solver.t_end, or {limit}"
-    if est.method != "exact" and est.limited_by == "stability" and s.kind == "element":
+        return f"a longer solver.step, a shorter solver.t_end or {limit}"
+    if _stiff(est) and s.kind == "element":
         return ("a softer element (a force element much stiffer than the bodies it joins moves them as if rigid: a "
                 f"stiffness this high is more than the dynamics needs), or {alternatives}")
-    if est.method != "exact" and est.limited_by == "stability" and s.kind == "body":
+    if _stiff(est) and s.kind == "body":
         return f"fewer elastic coordinates (the stiffest sets the step), or {alternatives}"
-    if est.method != "exact" and est.limited_by == "accuracy":
-        return f"a looser solver.rtol (now {est.rtol:g}: the accuracy sets the step), a shorter solver.t_end, or {limit}"
+    if _stiff(est):
+        return alternatives
+    if est.method != "exact":
+        return f"a looser solver.rtol (now {est.rtol:g}: the accuracy sets the step), a shorter solver.t_end or {limit}"
     return f"a shorter solver.t_end or a longer solver.output_step, or {limit}"
 
 
@@ -824,7 +854,7 @@ def _why(est: WorkEstimate) -> str:
     """Why the integration takes that long, for the refusal."""
     s = est.scale
     steps = f"about {est.steps:.3g} {'output steps' if est.method == 'exact' else 'steps'} of {est.method}"
-    if est.method != "exact" and est.limited_by == "stability" and s.rate > 0:
+    if _stiff(est) and s.rate > 0:
         return (f"{steps}: an explicit step is held to {DOP853_STABILITY:g}/|lambda| = {s.explicit_step:.3g} s by the "
                 f"fastest time scale of the model at t = 0, |lambda| = {s.rate:.3g} 1/s, set by {s.what}")
     if est.method not in ("exact", "generalized_alpha"):
@@ -849,7 +879,7 @@ def check_work(est: WorkEstimate, source: str = "", model=None) -> WorkEstimate:
     if not total <= est.limit:
         s = est.scale
         where = src
-        if s.source and s.key and est.limited_by == "stability" and est.method not in ("exact", "generalized_alpha"):
+        if s.source and s.key and _stiff(est):
             where = f"{s.source}: {s.key}"
         raise ModelError(f"{where}: this run would take about {_duration(total)} ({_why(est)}), beyond the "
                          f"limit of {_duration(est.limit)} (solver.max_wall_time); expected {_remedy(est, model)}; "
