@@ -51,6 +51,9 @@ h5py and flexmb itself (measured: 165-185 MB after the build of the shipped scen
 ANIMATION_COPIES = 2.25
 """Arrays of (keyframes × surface vertices × 3) doubles alive at once while the animation is built (the
 deformed vertices and their squares; measured 2.2 on shaft_base: 144 MB for 1668 frames of 1610 vertices)."""
+REDUCED_COPIES = 2.25
+"""More of them for a body with more elastic coordinates than the animation's morph targets (its displacement
+history and the error of its dominant shapes, ``flexmb.viz.scene._reduce``)."""
 DOP853_STABILITY = 6.0
 """|h λ| DOP853 stays stable for: its stability region reaches 5.96 on the imaginary axis and 6.4-6.8 in
 every other direction of the left half-plane (computed from its Butcher tableau)."""
@@ -156,9 +159,10 @@ def _drawn_vertices(spec) -> int:
 
 def keyframes(scenario, samples: int) -> tuple[float, int, int]:
     """(estimate, least, most) keyframes of the animation: between the samples (or ``MAX_FRAMES``) and the
-    frames the drivers' fastest known spin alone asks for (the slow motion plays the fastest motion at
-    ``SCREEN_FREQUENCY``: a faster elastic motion, only known after the run, slows it down more); the
-    estimate is their geometric mean, within the square root of their ratio of either."""
+    frames the fastest spin known before the run alone asks for (drivers' speeds, motors' no-load speeds,
+    undriven joints' initial rates: the slow motion plays the fastest motion at ``SCREEN_FREQUENCY``, and a
+    faster elastic motion, only known after the run, slows it down more); the estimate is their geometric mean,
+    within the square root of their ratio of either."""
     from .viz.scene import KEYFRAMES_PER_SECOND, MAX_FRAMES, SCREEN_FREQUENCY, nice_ceil
     sv = scenario.solver
     most = max(1, min(samples, MAX_FRAMES))
@@ -171,6 +175,13 @@ def keyframes(scenario, samples: int) -> tuple[float, int, int]:
     for f in scenario.forces.values():                 # a motor drives its joint up to about its no-load speed
         if f.params.get("no_load_speed") is not None:
             spin = max(spin, abs(float(f.params["no_load_speed"])))
+    for name, ini in (getattr(scenario, "initial_joints", None) or {}).items():   # undriven joints' initial rates
+        w = getattr(ini, "angular_velocity", None)
+        if w is not None:
+            spin = max(spin, float(np.linalg.norm(w)))
+        elif getattr(scenario.joints.get(name), "type", None) is not None and \
+                str(scenario.joints[name].type).endswith("revolute"):
+            spin = max(spin, abs(float(getattr(ini, "v", 0.0))))
     f = spin / (2 * math.pi)
     slow = nice_ceil(f / SCREEN_FREQUENCY) if f > SCREEN_FREQUENCY else 1.0
     least = max(1, min(most, int(sv.t_end * KEYFRAMES_PER_SECOND * slow) + 1))
@@ -204,9 +215,10 @@ def memory_estimate(scenario, drawn: dict[str, int] | None = None) -> MemoryEsti
     once they are known (else estimated from the description)."""
     sv = scenario.solver
     samples = int(math.floor(sv.t_end / sv.output_step + 1e-9)) + 2 if sv.output_step > 0 else 2
+    from .viz.scene import MAX_MORPH_TARGETS
     setup, per_sample = 0.0, 0
     big, big_n = "", 0
-    vertices = 0
+    vertices = 0.0                                  # drawn vertices, weighted by the copies the animation keeps
     for name, b in scenario.bodies.items():
         s, n_f = _body_setup_bytes(b)
         setup += s
@@ -214,14 +226,15 @@ def memory_estimate(scenario, drawn: dict[str, int] | None = None) -> MemoryEsti
         if n_f > big_n:
             big, big_n = name, n_f
         if b.n_f:
-            vertices += drawn[name] if drawn is not None and name in drawn else _drawn_vertices(b)
+            v = drawn[name] if drawn is not None and name in drawn else _drawn_vertices(b)
+            vertices += v * (ANIMATION_COPIES + (REDUCED_COPIES if b.n_f > MAX_MORPH_TARGETS else 0.0))
     per_sample += 20 * len(scenario.joints) + 6 * len(getattr(scenario.outputs, "points", {}) or {})
     per_sample += 12 * (len(scenario.forces) + len(scenario.constraints))
     outputs = 8.0 * samples * per_sample * COPIES
     animation, frames = 0.0, 0.0
     if getattr(scenario.outputs, "animation", True) and vertices:
         frames = keyframes(scenario, samples)[0]
-        animation = ANIMATION_COPIES * frames * vertices * 3 * 8.0
+        animation = frames * vertices * 3 * 8.0
     total = BASE_BYTES + outputs + setup + animation
     return MemoryEstimate(total, outputs, setup, samples, per_sample, big, big_n, float(BASE_BYTES), animation,
                           frames)
@@ -726,7 +739,7 @@ class WorkEstimate:
                "fastest_rad_s": num(self.omega), "fastest": self.what, "fastest_key": self.scale.key,
                "step_set_by": self.limited_by, "rhs_us": num(self.rhs_s * 1e6), "integration_s": num(self.seconds),
                "run_s": num(self.run_seconds), "parts_s": {k: num(v) for k, v in self.parts.items()},
-               "limit_s": num(self.limit)}
+               "limit_s": num(self.limit), "contention": num(self.contention)}
         if self.memory is not None:
             out["peak_memory_bytes"] = num(self.memory.total)
         return out
@@ -815,10 +828,20 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
     return est
 
 
-def contention(wall: float, cpu: float) -> float:
-    """Wall time per processor second of this process over a stretch of work (1: a core of its own; 2: it
-    shares one with another process), within [1, 8]: what turns the processor-time costs into wall time."""
-    return min(max(wall / cpu, 1.0), 8.0) if cpu > 0 else 1.0
+def contention(wall: float, cpu: float, samples: int = 3, window: float = 0.02) -> float:
+    """Wall time per processor second of this thread (1: a core of its own; 2: it shares one with another
+    process), within [1, 8]: what turns the processor-time costs into wall time. The median of the stretch of
+    work given (``wall``, ``cpu``: the estimate's own) and of ``samples`` windows of ``window`` seconds of
+    ``_reference_work`` (a scheduler's time slice is a few milliseconds: one short window alone is noise)."""
+    ratios = [wall / cpu] if cpu > 0 else []
+    for _ in range(samples):
+        t0, c0 = time.perf_counter(), _cpu()
+        while time.perf_counter() - t0 < window:
+            _reference_work()
+        c = _cpu() - c0
+        if c > 0:
+            ratios.append((time.perf_counter() - t0) / c)
+    return min(max(float(np.median(ratios)), 1.0), 8.0) if ratios else 1.0
 
 
 def _stiff(est: WorkEstimate) -> bool:

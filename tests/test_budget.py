@@ -224,17 +224,19 @@ def test_integration_and_measurement_estimates_are_close_to_the_run():
 
 def test_estimates_are_the_same_from_one_call_to_the_next():
     """Five estimates of one run: the same steps (the probe's step count does not depend on timing) and processor
-    times within 1.5x of each other (medians and processor time, not one wall-clock timing of a few microseconds:
-    the issue's solid bar was "13 s" once and "2.36 min" the next time)."""
+    times within 2x of each other (processor time over 40 steps and cost models, not one wall-clock timing of a
+    few microseconds: the issue's solid bar was "13 s" once and "2.36 min" the next time, 11x). 2x, not less: the
+    processor time of the same 40 steps itself varies by up to 1.6x on a machine shared by several busy processes
+    (measured: 0.54-0.87 s in five calls, caches and hyperthreads shared)."""
     from builders import Sim
     sc = flexmb.load(str(REPO / "scenarios" / "slider_crank.yaml"), overrides={"solver.t_end": "0.02 s"})
     s = Sim(sc)
     runs = [work_estimate(s.model, s.problem, sc, method="dop853") for _ in range(5)]
     assert len({r.steps for r in runs}) == 1
     cpu = [r.cpu_seconds for r in runs]
-    assert max(cpu) / min(cpu) < 1.5, cpu
+    assert max(cpu) / min(cpu) < 2.0, cpu
     outputs = [r.parts["animation and plots"] / r.contention for r in runs]
-    assert max(outputs) / min(outputs) < 1.5, outputs
+    assert max(outputs) / min(outputs) < 2.0, outputs
 
 
 def test_check_build_prints_the_whole_run():
