@@ -503,6 +503,8 @@ class Probe:
     steps: int              # steps it took
     finished: bool          # it reached the end of the run
     failed: bool = False
+    result: object = None   # the IntegrationResult of a probe that ended the run (finished or failed)
+    drift: dict | None = None   # its constraint drift record
 
 
 def _probe(problem, t_out: np.ndarray, method: str, sv, y0=None) -> Probe | None:
@@ -522,12 +524,21 @@ def _probe(problem, t_out: np.ndarray, method: str, sv, y0=None) -> Probe | None
 
     trial = dataclasses.replace(problem, drift={"position": 0.0, "velocity": 0.0, "projections": 0},
                                 y0=np.asarray(problem.y0 if y0 is None else y0, float))
-    with np.errstate(all="ignore"):
-        res = integrate(trial, t_out, method=method, rtol=sv.rtol, atol=sv.atol, progress=progress,
-                        step=sv.step, rho_inf=sv.rho_inf)
+    c0 = _cpu()
+    try:
+        with np.errstate(all="ignore"):
+            res = integrate(trial, t_out, method=method, rtol=sv.rtol, atol=sv.atol, progress=progress,
+                            step=sv.step, rho_inf=sv.rho_inf)
+    except Exception:                               # noqa: BLE001 - the run itself will say what is wrong
+        return None
     if res.status == "interrupted" and not stopped:
         raise KeyboardInterrupt                 # the user's, not the probe's
     start = float(t_out[0])
+    if res.status in ("complete", "failed") and y0 is None:      # the probe was the whole run
+        span = float(res.t[-1] - t_out[0]) if len(res.t) else 0.0
+        steps = max(res.steps, 1)
+        return Probe(start, span / steps if span > 0 else math.inf, (_cpu() - c0) / steps, res.steps,
+                     res.status == "complete", res.status == "failed", res, trial.drift)
     if len(ts) < 2:
         return None
     k = len(ts) // 2
@@ -557,40 +568,47 @@ def _time_varying(model) -> bool:
 
 
 def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale: TimeScale):
-    """(steps expected, wall seconds, rhs seconds, limited_by) of the integration."""
+    """(steps expected, processor seconds, rhs seconds, limited_by, done) of the integration; done = (result,
+    drift record) when a probe was the whole run (a short run, or one that fails within the probe)."""
     sv = scenario.solver
     T = float(t_out[-1] - t_out[0])
     if method == "exact":
         from .solve.integrate import integrate
-        cost = []
+        cost, done = [], None
         for m in (min(len(t_out), 17), min(len(t_out), 129)):
             best = math.inf
             for _ in range(2):
                 t0 = _cpu()
-                integrate(problem, t_out[:m], method="exact")
+                res = integrate(problem, t_out[:m], method="exact")
                 best = min(best, _cpu() - t0)
             cost.append((m, best))
+            if m == len(t_out):
+                done = (res, None)
         (m1, c1), (m2, c2) = cost
         per = max((c2 - c1) / (m2 - m1), 0.0) if m2 > m1 else 0.0
         seconds = c1 + per * (len(t_out) - m1)
-        return float(len(t_out) - 1), seconds, 0.0, "exact propagation (no steps)"
+        return float(len(t_out) - 1), seconds, 0.0, "exact propagation (no steps)", done
+    first = _probe(problem, t_out, method, sv)
+    done = (first.result, first.drift) if first is not None and first.result is not None else None
     if method == "generalized_alpha":
         step = sv.step if sv.step else float(np.min(np.diff(t_out))) if len(t_out) > 1 else T
-        spans = np.diff(t_out)
-        per_interval = np.maximum(1, np.ceil(spans / step - 1e-9))
+        per_interval = np.maximum(1, np.ceil(np.diff(t_out) / step - 1e-9))
         steps = float(per_interval.sum())
-        p = _probe(problem, t_out, method, sv)
-        per_step = p.step_s / max(float(per_interval[:max(p.steps, 1)].mean()), 1.0) if p else 0.0
-        return steps, steps * per_step, per_step / 3.0, f"fixed step {step:.3g} s"
-    first = _probe(problem, t_out, method, sv)
-    if first is None or first.failed:
+        if first is None:
+            per_step = 3.0 * _rhs_seconds(problem)
+        elif done is not None:
+            per_step = first.step_s                   # per step of the whole (short) run
+        else:                                         # the probe's progress counts output intervals
+            per_step = first.step_s / max(float(per_interval[:max(first.steps, 1)].mean()), 1.0)
+        return steps, steps * per_step, per_step / 3.0, f"fixed step {step:.3g} s", done
+    if first is None:
         stab = T * scale.rate / DOP853_STABILITY if math.isfinite(scale.rate) else math.inf
         rhs_s = _rhs_seconds(problem)
         per_step = (EVALS_PER_STEP + 4) * rhs_s
-        return max(stab, 1.0), max(stab, 1.0) * per_step, rhs_s, "stability"
+        return max(stab, 1.0), max(stab, 1.0) * per_step, rhs_s, "stability", None
     probes = [first]
-    if first.finished:
-        steps = float(first.steps)
+    if done is not None:                              # the run itself: its steps are known
+        steps = float(max(first.steps, 1))
     else:
         steps = _steps_from([first], float(t_out[-1]))
         if model.fast_prescribed and _time_varying(model):
@@ -600,7 +618,7 @@ def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale
             for f in (0.5, 0.9):
                 j = int(np.searchsorted(t_out, t_out[0] + f * T))
                 if 0 < j < len(t_out) - 1:
-                    q = _probe(problem, t_out[j:], method, sv)
+                    q = _probe(problem, t_out[j:], method, sv, y0=problem.y0)
                     if q is not None and not q.failed:
                         probes.append(q)
             if len(probes) > 1:
@@ -608,7 +626,7 @@ def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale
     per_step = float(np.mean([q.step_s for q in probes]))
     limited = ("stability" if math.isfinite(scale.rate) and first.h * scale.rate > 0.5 * DOP853_STABILITY
                else "accuracy")
-    return steps, steps * per_step, per_step / (EVALS_PER_STEP + 4), limited
+    return steps, steps * per_step, per_step / (EVALS_PER_STEP + 4), limited, done
 
 
 def _rhs_seconds(problem, budget: float = 0.02) -> float:
@@ -718,6 +736,8 @@ class WorkEstimate:
     limit: float = MAX_WALL_S  # s, the wall-time limit the run is held to
     limit_given: bool = False  # the scenario set it (solver.max_wall_time)
     contention: float = 1.0    # wall time per processor second measured over the estimate (``contention``)
+    completed: tuple | None = field(default=None, repr=False)   # (IntegrationResult, drift) of a probe that
+    #                            was the whole run: the run uses it instead of integrating again (same call)
     rtol: float = 0.0          # the run's relative tolerance
 
     @property
@@ -810,7 +830,7 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
         est.steps, est.seconds = math.inf, math.inf
         return est
     t_out = output_times(sv.t_end, sv.output_step)
-    steps, cpu_s, rhs_s, limited = _integration(model, problem, scenario, method, t_out, scale)
+    steps, cpu_s, rhs_s, limited, est.completed = _integration(model, problem, scenario, method, t_out, scale)
     est.steps, est.rhs_s, est.limited_by = max(steps, 1.0), rhs_s, limited
     if method != "exact":
         est.steps_at_least = min(est.steps_at_least, est.steps)

@@ -176,8 +176,13 @@ def simulate(scenario: Scenario, *, progress=None) -> Results:
         progress.estimate = f"est. {work.steps:.2g} steps, {work.run_seconds:.2g} s"
         if work.run_seconds > WARN_S and hasattr(progress, "notice"):
             progress.notice(f"this run will take long: {work.describe()}")
-    res = integrate(problem, t_out, method=method, rtol=sv.rtol, atol=sv.atol, progress=progress,
-                    step=sv.step, rho_inf=sv.rho_inf)
+    if work.completed is not None:         # the estimate's probe was the whole (short) run: the same call's result
+        res, drift = work.completed
+        if drift is not None:
+            problem.drift.update(drift)
+    else:
+        res = integrate(problem, t_out, method=method, rtol=sv.rtol, atol=sv.atol, progress=progress,
+                        step=sv.step, rho_inf=sv.rho_inf)
     finite = np.all(np.isfinite(res.y), axis=1)
     keep = int(np.argmin(finite)) if not finite.all() else len(res.t)
     if keep < len(res.t) and res.status == "complete":     # the dense output overflowed between steps

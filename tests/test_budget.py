@@ -284,3 +284,21 @@ def test_a_long_run_is_announced_before_it_starts():
     secs = json.loads(json.dumps(p.heard))                       # plain text, one line
     assert "\n" not in secs[0] and WARN_S == 600.0
     assert np.isfinite(len(secs[0]))
+
+
+def test_a_run_the_probe_completes_is_not_integrated_twice():
+    """A short run (33 steps of the slider crank) ends inside the estimate's probe: the run takes the probe's
+    result, which is the very call the run would make - the same samples bit for bit, the same steps,
+    evaluations and constraint drift as integrating it directly."""
+    from flexmb.engine import output_times, preflight
+    from flexmb.solve.integrate import integrate
+    sc = flexmb.load(str(REPO / "scenarios" / "slider_crank.yaml"),
+                     overrides={"solver.t_end": "0.004 s", "solver.output_step": "2e-4 s"})
+    res = flexmb.simulate(sc)
+    model, _, _, problem, method, work = preflight(sc)
+    assert work.completed is not None
+    direct = integrate(problem, output_times(0.004, 2e-4), method=method, rtol=sc.solver.rtol)
+    b = model.body("rod")
+    assert np.array_equal(res.bodies["rod"].q_f, direct.y[:, model.nq_u + b.qf.start:model.nq_u + b.qf.stop])
+    assert (res.steps, res.rhs_evaluations) == (direct.steps, direct.nfev)
+    assert res.extra["constraint_drift"]["projections"] == problem.drift["projections"] == direct.steps
