@@ -25,8 +25,11 @@
   one whose fastest motion turns through more radians than double precision can follow (``MAX_PHASE``);
   the caller warns above ``WARN_S`` and shows the estimate beside the progress bar.
 
-The probes are medians or means over many repetitions (a single timing of a few microseconds is noise on a
-loaded machine), and the step count does not depend on timing at all: two estimates of one run agree.
+Costs are measured in processor time of this thread over many repetitions (a single wall-clock timing of a
+few microseconds is noise on a loaded machine) and turned into wall time by the contention measured at the
+same time (``contention``); the step count does not depend on timing at all: two estimates of one run agree.
+A probe that reaches the end of the run (a short run) is the run: ``simulate`` takes its result
+(``WorkEstimate.completed``) instead of integrating again.
 """
 from __future__ import annotations
 
@@ -75,9 +78,10 @@ PROBE_CPU_S = 1.0
 """The probe stops after this much processor time once it has ``PROBE_MIN_STEPS`` steps (s): only models whose
 steps cost 25 ms or more reach it (the shipped ones take 0.3-8 ms), so that the probe, and the step count it
 gives, do not depend on the machine's load."""
-DENSE_JACOBIAN = 400
-"""Largest state for a dense Jacobian and all its eigenvalues; beyond it the largest one by Arnoldi
-iteration on Jacobian-vector products."""
+JACOBIAN_S = 0.5
+"""Processor time (s) the central-difference Jacobian (two right-hand sides per state component) may take; a
+model whose Jacobian would take longer is linearised from its mass, stiffness and damping matrices instead
+(``_structural_eigenpair``: without the frames' motion)."""
 
 # The cost model of what a run does besides integrating and measuring: processor seconds of one thread on
 # the calibration machine (2 cores), fitted to the shipped scenarios (the animation within 1.6x of each, the
@@ -318,45 +322,44 @@ def _jacobian(problem, t: float = 0.0) -> np.ndarray:
     return J
 
 
-def _fastest_eigenpair(problem, t: float = 0.0) -> tuple[complex, np.ndarray]:
-    """(λ, z): the eigenvalue of largest magnitude of ∂ẏ/∂y at (t, y0) and its eigenvector."""
-    n = len(problem.y0)
-    if n <= DENSE_JACOBIAN or problem.jacobian is not None:
-        J = _jacobian(problem, t)
-        with np.errstate(all="ignore"):
-            lam, V = np.linalg.eig(J)
-        k = int(np.argmax(np.abs(lam)))
-        return complex(lam[k]), V[:, k]
-    # a large state: Arnoldi on J v = (f(y + ε S v) - f(y - ε S v)) / 2ε in the scaled variables
-    import scipy.sparse.linalg as spla
-    y0 = np.array(problem.y0, float)
-    s = np.maximum(np.abs(y0), np.asarray(problem.scale, float))
-
-    def mv(v):
-        v = np.real_if_close(np.asarray(v).ravel())
-        if np.iscomplexobj(v):
-            return mv(v.real) + 1j * mv(v.imag)
-        size = max(float(np.abs(v).max()), 1e-300)
-        e = 1e-6 / size
-        return (problem.rhs(t, y0 + e * s * v) - problem.rhs(t, y0 - e * s * v)) / (2 * e * s)
-
-    op = spla.LinearOperator((n, n), matvec=mv, dtype=float)
-    lam, V = spla.eigs(op, k=1, which="LM", tol=1e-3, maxiter=50 * n)
-    return complex(lam[0]), V[:, 0] * s
+def _structural_eigenpair(M: np.ndarray, sources: list, G: np.ndarray | None = None) -> tuple[complex, np.ndarray]:
+    """(λ, x): the eigenvalue of largest magnitude of λ² M x + λ C x + K x = 0 with K, C the sums of the sources'
+    (bodies' and force elements') stiffness and damping, on the motions the constraints' rows G allow (x = N ξ,
+    G N = 0), and its displacement x (nu,): the linearisation without the frames' motion, for a model whose
+    Jacobian would cost too many right-hand sides."""
+    nu = len(M)
+    K = sum((src[4] for src in sources), np.zeros((nu, nu)))
+    C = sum((src[5] for src in sources), np.zeros((nu, nu)))
+    N = np.eye(nu)
+    if G is not None and len(G):
+        _, sv, Vt = np.linalg.svd(G)
+        rank = int(np.sum(sv > 1e-10 * max(float(sv.max(initial=0.0)), 1e-300)))
+        N = Vt[rank:].T
+    M, K, C = N.T @ M @ N, N.T @ K @ N, N.T @ C @ N
+    nu = len(M)
+    A = np.zeros((2 * nu, 2 * nu))
+    A[:nu, nu:] = np.eye(nu)
+    A[nu:, :nu] = -np.linalg.solve(M, K)
+    A[nu:, nu:] = -np.linalg.solve(M, C)
+    with np.errstate(all="ignore"):
+        lam, V = np.linalg.eig(A)
+    k = int(np.argmax(np.abs(lam)))
+    return complex(lam[k]), N @ V[:nu, k]
 
 
-def _sources(model, y0: np.ndarray) -> tuple[np.ndarray | None, list]:
-    """(M (nu, nu), [(what, key, source, kind, K (nu, nu), C (nu, nu)), ...]) at the initial state: the mass
-    matrix, and the stiffness and damping each body's elastic coordinates and each force element contribute
-    (elements through their points' Jacobians, ``flexmb.dynamics.element_matrices``; joint elements by central
-    differences of their joint force)."""
+def _sources(model, y0: np.ndarray) -> tuple[np.ndarray | None, list, np.ndarray | None]:
+    """(M (nu, nu), [(what, key, source, kind, K (nu, nu), C (nu, nu), object), ...], G (m, nu)) at the initial
+    state: the mass matrix, the stiffness and damping each body's elastic coordinates and each force element
+    contribute (elements through their points' Jacobians, ``flexmb.dynamics.element_matrices``; joint elements
+    by central differences of their joint force) and the constraints' rows."""
     from .dynamics import accelerations, element_matrices, kinematics, make_data
     nu, a0 = model.nu, model.nv_u
     data = make_data(model)
-    M = None
+    M = G = None
     try:
         accelerations(model, data, 0.0, y0)
         M = 0.5 * (data.M + data.M.T)
+        G = data.G.copy() if model.n_constraints else None
     except Exception:                               # noqa: BLE001 - the attribution is a courtesy
         pass
     out = []
@@ -393,7 +396,7 @@ def _sources(model, y0: np.ndarray) -> tuple[np.ndarray | None, list]:
             key += ".rotational_stiffness"
         out.append((f"force element '{e.obj.name}' ({e.obj.type_name})", key, e.obj.source,
                     "element", K, C, e))
-    return M, out
+    return M, out, G
 
 
 def fastest_time_scale(model, problem, t: float = 0.0) -> TimeScale:
@@ -404,10 +407,22 @@ def fastest_time_scale(model, problem, t: float = 0.0) -> TimeScale:
     |λ xᴴ C_i x + xᴴ K_i x| of the balance λ² xᴴ M x + λ xᴴ C x + xᴴ K x = 0: the largest names it. When the
     sources together carry less than a fifth of the inertial term, the time scale is the model's motion
     itself (spin, gyroscopic coupling): 'model'."""
-    if not len(problem.y0):
+    n = len(problem.y0)
+    if not n:
         return TimeScale(0.0)
     try:
-        lam, z = _fastest_eigenpair(problem, t)
+        M, sources, G = _sources(model, np.asarray(problem.y0, float))
+    except Exception:                               # noqa: BLE001 - no attribution then
+        M, sources, G = None, [], None
+    try:
+        if problem.jacobian is not None or 2 * n * _rhs_seconds(problem, 0.005) <= JACOBIAN_S or M is None:
+            with np.errstate(all="ignore"):
+                lam, V = np.linalg.eig(_jacobian(problem, t))
+            k = int(np.argmax(np.abs(lam)))
+            lam, z = complex(lam[k]), V[:, k]
+            x = np.asarray(z[model.n_pos:], complex) / lam if lam != 0 else np.zeros(model.nu, complex)
+        else:
+            lam, x = _structural_eigenpair(M, sources, G)
     except Exception:                               # noqa: BLE001 - fall back to the bodies' modes
         return _modal_time_scale(model)
     rate = abs(lam)
@@ -415,11 +430,6 @@ def fastest_time_scale(model, problem, t: float = 0.0) -> TimeScale:
         return TimeScale(math.inf, lam, "a non-finite linearisation", "", "", "model")
     if rate < 1e-12:
         return TimeScale(0.0, lam)
-    x = np.asarray(z[model.n_pos:], complex) / lam
-    try:
-        M, sources = _sources(model, np.asarray(problem.y0, float))
-    except Exception:                               # noqa: BLE001
-        M, sources = None, []
     best, share = None, 0.0
     if sources:
         w = [abs(lam * np.vdot(x, C @ x) + np.vdot(x, K @ x)) for _, _, _, _, K, C, _ in sources]
@@ -476,7 +486,7 @@ def _reference_work() -> float:
     return acc
 
 
-def machine_speed(repeats: int = 7) -> float:
+def machine_speed(repeats: int = 5) -> float:
     """This machine's processor time for a unit of work relative to the calibration machine's (> 1: slower):
     the median of ``repeats`` processor-time measurements of ``_reference_work`` (processor time: what other
     processes take of the machine does not count here, see ``contention``)."""
@@ -658,15 +668,15 @@ def _outputs(model, problem, scenario, t_out: np.ndarray, speed: float) -> tuple
     with np.errstate(all="ignore"):
         bodies = collect(model, t_out[:min(n, k1)], Y[:min(n, k1)])[0]     # the first call: imports, caches
 
-        def timed(k):
+        def timed(k, repeats=2):
             best = math.inf
-            for _ in range(2):
+            for _ in range(repeats):
                 t0 = _cpu()
                 collect(model, t_out[:k], Y[:k])
                 best = min(best, _cpu() - t0)
             return best
         if n <= k2:
-            measure_s = timed(n)
+            measure_s = timed(n, 1)
         else:
             c1, c2 = timed(k1), timed(k2)
             measure_s = c1 + max(c2 - c1, 0.0) / (k2 - k1) * (n - k1)
@@ -830,7 +840,15 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
         est.steps, est.seconds = math.inf, math.inf
         return est
     t_out = output_times(sv.t_end, sv.output_step)
-    steps, cpu_s, rhs_s, limited, est.completed = _integration(model, problem, scenario, method, t_out, scale)
+    floor = None
+    if method not in ("exact", "generalized_alpha") and math.isfinite(at_least) and at_least > PROBE_STEPS:
+        rhs_s = _rhs_seconds(problem, 0.005)
+        if at_least * EVALS_PER_STEP * rhs_s > est.limit:
+            # even the longest stable steps would exceed the limit (in processor time, which wall time only
+            # exceeds): the run is refused whatever a probe would say, so none is made
+            floor = (at_least, at_least * (EVALS_PER_STEP + 4) * rhs_s, rhs_s, "stability", None)
+    steps, cpu_s, rhs_s, limited, est.completed = floor or _integration(model, problem, scenario, method, t_out,
+                                                                         scale)
     est.steps, est.rhs_s, est.limited_by = max(steps, 1.0), rhs_s, limited
     if method != "exact":
         est.steps_at_least = min(est.steps_at_least, est.steps)
@@ -848,7 +866,7 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
     return est
 
 
-def contention(wall: float, cpu: float, samples: int = 3, window: float = 0.02) -> float:
+def contention(wall: float, cpu: float, samples: int = 2, window: float = 0.01) -> float:
     """Wall time per processor second of this thread (1: a core of its own; 2: it shares one with another
     process), within [1, 8]: what turns the processor-time costs into wall time. The median of the stretch of
     work given (``wall``, ``cpu``: the estimate's own) and of ``samples`` windows of ``window`` seconds of

@@ -127,6 +127,24 @@ solver: {{t_end: 0.01 s, output_step: 1e-3 s, method: dop853}}
     assert scale.what == "the elastic coordinates of body 'arm' (mostly 'axial.1')" and scale.key == "bodies.arm.shapes"
 
 
+@pytest.mark.parametrize("name,overrides", [
+    ("arm_link_fall", {}), ("slider_crank", {}), ("free_tube", {}),
+    ("rotor_sommerfeld_pass", {"forces.left.stiffness": "[1e8 N/m, 1e8 N/m, 1e8 N/m]"})])
+def test_the_structural_linearisation_agrees_with_the_jacobian(monkeypatch, name, overrides):
+    """A model whose Jacobian would take too many right-hand sides is linearised from its mass, stiffness and
+    damping matrices on the motions its constraints allow (no frame motion): the same fastest time scale and
+    source as the Jacobian within 1e-3 (at t = 0 the frames' motion is the only difference: the slider crank's
+    crank turning at 150 rad/s, 1.1e-4)."""
+    from builders import Sim
+
+    import flexmb.budget as budget
+    s = Sim(flexmb.load(str(REPO / "scenarios" / f"{name}.yaml"), overrides=overrides))
+    full = budget.fastest_time_scale(s.model, s.problem)
+    monkeypatch.setattr(budget, "JACOBIAN_S", 0.0)
+    structural = budget.fastest_time_scale(s.model, s.problem)
+    assert structural.rate == pytest.approx(full.rate, rel=1e-3) and structural.what == full.what
+
+
 def test_the_wall_time_limit_is_the_users():
     """The limit is solver.max_wall_time (default 1 h): a limit below a short run's estimate refuses it, naming the
     key; one above the stiff rotor's 100 days lets it pass the preflight."""
