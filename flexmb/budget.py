@@ -86,8 +86,9 @@ model whose Jacobian would take longer is linearised from its mass, stiffness an
 # The cost model of what a run does besides integrating and measuring: processor seconds of one thread on
 # the calibration machine (2 cores), fitted to the shipped scenarios (the animation within 1.6x of each, the
 # plots within 1.25x); ``machine_speed`` scales them to the machine the estimate runs on.
-START_S = 1.0
-"""Interpreter start-up and the imports of ``flexmb run`` (1.0-1.1 processor s measured)."""
+START_S = 0.8
+"""Interpreter start-up and the imports of ``flexmb run`` before the estimate (1.0-1.1 processor s measured, of
+which scipy.integrate, 0.26 s, is imported within the estimate and counted there)."""
 SAVE_S, SAVE_S_PER_BYTE = 0.05, 1.0 / 150e6
 """``results.h5``: a fixed part and 150 MB/s (0.04-0.08 s measured on the shipped scenarios)."""
 ANIMATION_S, ANIMATION_S_PER_NODE_FRAME = 0.005, 1.5e-5
@@ -577,6 +578,24 @@ def _time_varying(model) -> bool:
     return any(not (d.constant_rate or d.harmonic_frequency) for d, _, _ in model.drivers)
 
 
+def _motor_run_up(model, scenario, scale: TimeScale) -> float:
+    """How many more steps than at its start a run needs whose motors run joints up from their initial rates
+    towards their no-load speeds (an accuracy-limited step scales inversely with the fastest motion): the ratio
+    of the fastest motion then, max(|λ|, no-load speeds), to the fastest at the start, max(|λ|, initial rates).
+    The probe sees only the start of such a run (a rotor at rest); prescribed ramps are probed later on
+    instead, and other models keep their step (1)."""
+    motors = [e for e in model.elements if e.joint_u is not None and e.obj.params.get("no_load_speed") is not None]
+    if not motors:
+        return 1.0
+    late = max(abs(float(e.obj.params["no_load_speed"])) for e in motors)
+    start = 0.0
+    for e in motors:
+        ini = (getattr(scenario, "initial_joints", None) or {}).get(e.obj.joint)
+        start = max(start, abs(float(getattr(ini, "v", 0.0) or 0.0)))
+    rate = scale.rate if math.isfinite(scale.rate) else 0.0
+    return max(rate, late) / max(rate, start, 1e-300) if max(rate, late) > 0 else 1.0
+
+
 def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale: TimeScale):
     """(steps expected, processor seconds, rhs seconds, limited_by, done) of the integration; done = (result,
     drift record) when a probe was the whole run (a short run, or one that fails within the probe)."""
@@ -633,6 +652,8 @@ def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale
                         probes.append(q)
             if len(probes) > 1:
                 steps = math.sqrt(steps * _steps_from(probes, float(t_out[-1])))
+        else:
+            steps *= _motor_run_up(model, scenario, scale)
     per_step = float(np.mean([q.step_s for q in probes]))
     limited = ("stability" if math.isfinite(scale.rate) and first.h * scale.rate > 0.5 * DOP853_STABILITY
                else "accuracy")
@@ -866,11 +887,31 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
     return est
 
 
+def _process_history() -> float | None:
+    """Wall time per processor second of this process since it started (Linux: /proc), or None (unknown, or
+    less than half a processor second to tell from)."""
+    try:
+        with open("/proc/self/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        with open("/proc/uptime") as f:
+            uptime = float(f.read().split()[0])
+        age = uptime - float(fields[19]) / os.sysconf("SC_CLK_TCK")     # field 22: the start time, in ticks
+    except (OSError, ValueError, IndexError, AttributeError):
+        return None
+    t = os.times()
+    cpu = t.user + t.system
+    return age / cpu if cpu > 0.5 and age > 0 else None
+
+
 def contention(wall: float, cpu: float, samples: int = 2, window: float = 0.01) -> float:
     """Wall time per processor second of this thread (1: a core of its own; 2: it shares one with another
     process), within [1, 8]: what turns the processor-time costs into wall time. The median of the stretch of
     work given (``wall``, ``cpu``: the estimate's own) and of ``samples`` windows of ``window`` seconds of
-    ``_reference_work`` (a scheduler's time slice is a few milliseconds: one short window alone is noise)."""
+    ``_reference_work`` (a scheduler's time slice is a few milliseconds: one short window alone is noise), at
+    most the ratio over the process's whole life (a ``flexmb run``: its start-up and build, seconds of
+    history; a process that waited, a test session, has a larger one and leaves the windows to decide). That
+    measurement sees the moment's bursts (the plot worker's own start-up, another process's): it is averaged
+    geometrically with the share of the machine the last minute's load average leaves (load / cores)."""
     ratios = [wall / cpu] if cpu > 0 else []
     for _ in range(samples):
         t0, c0 = time.perf_counter(), _cpu()
@@ -879,7 +920,16 @@ def contention(wall: float, cpu: float, samples: int = 2, window: float = 0.01) 
         c = _cpu() - c0
         if c > 0:
             ratios.append((time.perf_counter() - t0) / c)
-    return min(max(float(np.median(ratios)), 1.0), 8.0) if ratios else 1.0
+    ratio = float(np.median(ratios)) if ratios else 1.0
+    history = _process_history()
+    if history is not None:
+        ratio = min(ratio, history)
+    ratio = max(ratio, 1.0)
+    try:
+        ratio = math.sqrt(ratio * max(os.getloadavg()[0] / (os.cpu_count() or 1), 1.0))
+    except (OSError, AttributeError):
+        pass
+    return min(max(ratio, 1.0), 8.0)
 
 
 def _stiff(est: WorkEstimate) -> bool:
