@@ -286,7 +286,7 @@ class TimeScale:
         What sets it, for people ("force element 'left' (bushing)", "the elastic coordinates of body 'arm'
         (mostly 'u1')").
     key : str
-        The key path of what sets it ("forces.left", "bodies.arm.shapes"), '' if nothing in particular.
+        The key path of what sets it ("forces.left.stiffness", "bodies.arm.shapes"), '' if nothing in particular.
     source : str
         'file:line:col' of that key, '' if unknown.
     kind : str
@@ -385,8 +385,9 @@ def _sources(model, y0: np.ndarray) -> tuple[np.ndarray | None, list, np.ndarray
                 jq = model.joints[e.obj.joint].index.idx_q
                 q, v = float(data.q[jq]), float(data.v[e.joint_v])
                 hq, hv = 1e-6 * max(abs(q), 1.0), 1e-6 * max(abs(v), 1.0)
-                K[e.joint_u, e.joint_u] -= (e.obj.joint_force(0.0, q + hq, v) - e.obj.joint_force(0.0, q - hq, v)) / (2 * hq)
-                C[e.joint_u, e.joint_u] -= (e.obj.joint_force(0.0, q, v + hv) - e.obj.joint_force(0.0, q, v - hv)) / (2 * hv)
+                force = e.obj.joint_force
+                K[e.joint_u, e.joint_u] -= (force(0.0, q + hq, v) - force(0.0, q - hq, v)) / (2 * hq)
+                C[e.joint_u, e.joint_u] -= (force(0.0, q, v + hv) - force(0.0, q, v - hv)) / (2 * hv)
         except Exception:                           # noqa: BLE001 - an element without a linearisation
             continue
         p = e.obj.params
@@ -471,8 +472,9 @@ def _modal_time_scale(model) -> TimeScale:
 
 # -------------------------------------------------------------------------------------------- machine speed
 _cpu = time.thread_time
-"""Costs are measured in the processor time of this thread (``time.thread_time``: microseconds to read, where a process-wide clock takes up to milliseconds with BLAS threads about): stable from one call to the next whatever else runs
-on the machine; the wall time follows from it by the contention measured at the same time."""
+"""Costs are measured in the processor time of this thread (``time.thread_time``: microseconds to read, where
+the process-wide clock took up to milliseconds here): stable from one call to the next whatever else runs on
+the machine; the wall time follows from it by the contention measured at the same time."""
 
 
 def _reference_work() -> float:
@@ -753,7 +755,7 @@ def _plot_panels(model) -> tuple[int, int]:
 @dataclass
 class WorkEstimate:
     steps: float               # the steps expected (exact propagation: output steps)
-    omega: float               # rad/s, the fastest motion: |λ| of the linearised model at t = 0, or a driver's spin or frequency
+    omega: float               # rad/s, the fastest motion: |λ| at t = 0, or a driver's spin or frequency
     what: str                  # what moves that fast
     rhs_s: float               # one right-hand side (s), measured (0: exact propagation)
     seconds: float             # s, the integration

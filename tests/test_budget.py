@@ -39,8 +39,8 @@ def _raise_limit(scenario, seconds: float):
     ("bodies.shaft.shapes.beam_modes.bending=100000", r"shaft_base.yaml:\d+:\d+: bodies.shaft.shapes: this run needs "
                                                       r"about .* GB .*200001 elastic coordinates.*use fewer modes"),
     ("bodies.shaft.geometry.length=1e-30 m", r"shaft_base.yaml:\d+:\d+: bodies.shaft.shapes: this run cannot be "
-                                             r"resolved: its fastest motion \(.* rad/s: the elastic coordinates of body "
-                                             r"'shaft'.*\) turns through .* rad over the run.*check the model's sizes"),
+                                             r"resolved: its fastest motion \(.* rad/s: the elastic coordinates of "
+                                             r"body 'shaft'.*\) turns through .* rad over the run.*check the model's"),
     ("bodies.shaft.geometry.length=3e-5 m", r"shaft_base.yaml:\d+:\d+: bodies.shaft.shapes: this run would take about "
                                             r".* beyond the limit of 1 h \(solver.max_wall_time\); expected fewer "
                                             r"elastic coordinates .*generalized_alpha.*check the model's sizes"),
@@ -66,8 +66,9 @@ def test_a_bushing_far_too_stiff_is_refused_at_its_key(tmp_path, capsys):
     1e9 steps over the 200 s; refused before the run at the element's line and key, naming the implicit method and
     the limit; with generalized-α and a step of 0.01 s the same model is accepted."""
     needle = (r"rotor_sommerfeld_pass.yaml:22:3: forces.left.stiffness: this run would take about [\d.]+ (days|years) "
-              r"\(about 1.\d+e\+09 steps of dop853: an explicit step is held to 6/\|lambda\| = 1.9e-07 s by the fastest "
-              r"time scale of the model at t = 0, \|lambda\| = 3.16e\+07 1/s, set by force element 'left' \(bushing\)\), "
+              r"\(about 1.\d+e\+09 steps of dop853: an explicit step is held to 6/\|lambda\| = 1.9e-07 s by the "
+              r"fastest time scale of the model at t = 0, \|lambda\| = 3.16e\+07 1/s, set by force element 'left' "
+              r"\(bushing\)\), "
               r"beyond the limit of 1 h \(solver.max_wall_time\); expected a softer element .*solver.method: "
               r"generalized_alpha with a step .* or a higher solver.max_wall_time \(now 1 h\)")
     for verb in (["check", "--build", SOMMERFELD], ["run", SOMMERFELD, "--out", str(tmp_path / "out"), "--quiet"]):
@@ -76,7 +77,7 @@ def test_a_bushing_far_too_stiff_is_refused_at_its_key(tmp_path, capsys):
         err = capsys.readouterr().err.strip()
         assert code == 2 and len(err.splitlines()) == 1, err
         assert re.search(needle, err), err
-        assert time.perf_counter() - t0 < 30          # seconds, not days (the build and the probes, on a loaded machine)
+        assert time.perf_counter() - t0 < 30          # seconds, not days (the build and the estimate, loaded machine)
     assert not (tmp_path / "out").exists()
     code = cli.main(["check", "--build", SOMMERFELD, "--set", STIFF_BUSHING, "--set", "solver.method=generalized_alpha",
                      "--set", "solver.step=0.01 s"])
@@ -202,7 +203,8 @@ def test_work_estimate_brackets_the_steps(name):
     res = flexmb.simulate(sc)
     assert est.steps_at_least <= res.steps and 0.5 < est.steps / res.steps < 2.0, (est.steps, res.steps)
     summary = res.summary()["work_estimate"]
-    assert summary["steps"] == pytest.approx(est.steps) and summary["steps_at_least"] == pytest.approx(est.steps_at_least)
+    assert summary["steps"] == pytest.approx(est.steps)
+    assert summary["steps_at_least"] == pytest.approx(est.steps_at_least)
     assert summary["run_s"] > summary["integration_s"] > 0 and summary["peak_memory_bytes"] > 0
 
 
