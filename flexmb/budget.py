@@ -607,12 +607,9 @@ def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale
         from .solve.integrate import integrate
         cost, done = [], None
         for m in (min(len(t_out), 17), min(len(t_out), 129)):
-            best = math.inf
-            for _ in range(2):
-                t0 = _cpu()
-                res = integrate(problem, t_out[:m], method="exact")
-                best = min(best, _cpu() - t0)
-            cost.append((m, best))
+            t0 = _cpu()
+            res = integrate(problem, t_out[:m], method="exact")
+            cost.append((m, _cpu() - t0))
             if m == len(t_out):
                 done = (res, None)
         (m1, c1), (m2, c2) = cost
@@ -675,9 +672,10 @@ def _rhs_seconds(problem, budget: float = 0.02) -> float:
 
 
 OUTPUT_PROBE = (8, 48)
-"""Samples the measurements are timed on (after a first call: imports, the bodies' drawings): the difference
-gives the cost per sample, the rest the fixed part (within 2x of the shipped scenarios' full measurements,
-where the cost per sample at 48 samples alone is up to 5x too high)."""
+"""Samples the measurements are timed on after a first call (imports, the bodies' drawings; a run of at most 48
+samples is timed by that call alone): the difference gives the cost per sample, the rest the fixed part
+(within 2x of the shipped scenarios' full measurements, where the cost per sample at 48 samples alone is up
+to 5x too high)."""
 
 
 def _outputs(model, problem, scenario, t_out: np.ndarray, speed: float) -> tuple[dict, dict]:
@@ -689,18 +687,14 @@ def _outputs(model, problem, scenario, t_out: np.ndarray, speed: float) -> tuple
     k1, k2 = OUTPUT_PROBE
     Y = np.tile(np.asarray(problem.y0, float), (min(n, k2), 1))
     with np.errstate(all="ignore"):
-        bodies = collect(model, t_out[:min(n, k1)], Y[:min(n, k1)])[0]     # the first call: imports, caches
-
-        def timed(k, repeats=2):
-            best = math.inf
-            for _ in range(repeats):
+        t0 = _cpu()
+        bodies = collect(model, t_out[:min(n, k2)], Y[:min(n, k2)])[0]    # a first call, as the run's is
+        measure_s = _cpu() - t0
+        if n > k2:
+            def timed(k):
                 t0 = _cpu()
                 collect(model, t_out[:k], Y[:k])
-                best = min(best, _cpu() - t0)
-            return best
-        if n <= k2:
-            measure_s = timed(n, 1)
-        else:
+                return _cpu() - t0
             c1, c2 = timed(k1), timed(k2)
             measure_s = c1 + max(c2 - c1, 0.0) / (k2 - k1) * (n - k1)
     drawn = {name: int(b.drawing.vertices.shape[0]) for name, b in bodies.items()
