@@ -26,11 +26,9 @@ SOMMERFELD = str(REPO / "scenarios" / "rotor_sommerfeld_pass.yaml")
 STIFF_BUSHING = "forces.left.stiffness=[1e16 N/m, 1e16 N/m, 1e16 N/m]"
 
 
-def _raise_limit(scenario, seconds: float):
-    """The wall-time limit of ``scenario`` set to ``seconds``, as ``solver.max_wall_time`` will once the loader
-    reads it (the estimate reads it with getattr: it works on a SolverSpec without the field too)."""
-    object.__setattr__(scenario.solver, "max_wall_time", float(seconds))
-    return scenario
+def _limited(path, overrides: dict, seconds: float):
+    """``path`` loaded with ``overrides`` and ``solver.max_wall_time`` set to ``seconds`` (the key a user writes)."""
+    return flexmb.load(path, overrides={**overrides, "solver.max_wall_time": f"{seconds!r} s"})
 
 
 @pytest.mark.parametrize("override,needle", [
@@ -148,16 +146,17 @@ def test_the_structural_linearisation_agrees_with_the_jacobian(monkeypatch, name
 
 def test_the_wall_time_limit_is_the_users():
     """The limit is solver.max_wall_time (default 1 h): a limit below a short run's estimate refuses it, naming the
-    key; one above the stiff rotor's 100 days lets it pass the preflight."""
+    key; one of 1e7 s (the longest time the loader takes) above the stiff rotor's
+    estimate (a 1e14 N/m bushing: about ten days) lets it pass the preflight."""
     from flexmb.engine import preflight
-    sc = _raise_limit(flexmb.load(MAIN, overrides={"solver.t_end": "0.01 s"}), 1e-3)
+    sc = _limited(MAIN, {"solver.t_end": "0.01 s"}, 1e-3)
     with pytest.raises(ModelError, match=r"shaft_base.yaml: this run would take about .* beyond the limit of 0.001 s "
                                          r"\(solver.max_wall_time\); expected .*a higher solver.max_wall_time"):
         preflight(sc)
-    sc = _raise_limit(flexmb.load(SOMMERFELD, overrides={"forces.left.stiffness": "[1e16 N/m, 1e16 N/m, 1e16 N/m]"}),
-                      1e9)
+    sc = _limited(SOMMERFELD, {"forces.left.stiffness": "[1e14 N/m, 1e14 N/m, 1e14 N/m]"}, 1e7)
+    assert sc.solver.max_wall_time == 1e7
     work = preflight(sc)[-1]
-    assert work.limit == 1e9 and 86400 < work.run_seconds < 1e9
+    assert work.limit == 1e7 and 86400 < work.run_seconds < 1e7
 
 
 def test_memory_estimate_counts_outputs_setup_libraries_and_animation():
@@ -278,10 +277,9 @@ def test_a_long_run_is_announced_before_it_starts():
     """A seed shaft with 40 modes per direction run up over 1000 s: estimated above the warning threshold (and the
     default limit, raised here); the progress object hears it (and the estimate) before the integration starts
     (the test stops the run there)."""
-    sc = flexmb.load(MAIN, overrides={"bodies.shaft.shapes.beam_modes.bending": "40", "solver.t_end": "1000 s",
-                                      "solver.output_step": "0.01 s",      # a run-up: integrated, not exact
-                                      "drivers.spin": "{ramp_exp: {final_speed: 2250 rpm, tau: 12 1/s}}"})
-    _raise_limit(sc, 1e9)
+    sc = _limited(MAIN, {"bodies.shaft.shapes.beam_modes.bending": "40", "solver.t_end": "1000 s",
+                         "solver.output_step": "0.01 s",      # a run-up: integrated, not exact
+                         "drivers.spin": "{ramp_exp: {final_speed: 2250 rpm, tau: 12 1/s}}"}, 1e7)
 
     class Stop(Exception):
         pass

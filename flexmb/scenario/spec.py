@@ -494,6 +494,7 @@ class SolverSpec:
     method: str = "auto"            # auto | dop853 | generalized_alpha | exact
     step: float | None = None       # (s) fixed step of generalized_alpha (default: output_step)
     rho_inf: float = 0.9            # spectral radius at infinity of generalized_alpha, 0..1
+    max_wall_time: float | None = None  # (s) refuse a run estimated to take longer (None: flexmb.budget.MAX_WALL_S)
 
 
 @dataclass(frozen=True)

@@ -464,7 +464,8 @@ class Validator(BodyChecks, ElementChecks):
 
     def solver(self, raw) -> SolverSpec | None:
         p = ("solver",)
-        m = self.mapping(p, raw, ("t_end", "output_step", "rtol", "atol", "method", "step", "rho_inf"),
+        m = self.mapping(p, raw, ("t_end", "output_step", "rtol", "atol", "method", "step", "rho_inf",
+                                 "max_wall_time"),
                          ("t_end", "output_step"))
         if m is None:
             return None
@@ -502,9 +503,14 @@ class Validator(BodyChecks, ElementChecks):
             if k in m and method is not None and method != "generalized_alpha":
                 self.err(p + (k,), f"only for method: generalized_alpha (method {method} chooses its own steps)",
                          key=True)
+        wall = None
+        if "max_wall_time" in m:
+            wall = self.qty(p + ("max_wall_time",), m["max_wall_time"], Kind.TIME, check="positive")
+            if wall is None:
+                return None
         if None in (t_end, step, rtol, method, rho):
             return None
-        return SolverSpec(t_end, step, rtol, atol, method, h, rho)
+        return SolverSpec(t_end, step, rtol, atol, method, h, rho, wall)
 
     def modes(self, raw, joints_raw) -> spec.ModesSpec | None:
         p = ("modes",)
