@@ -168,7 +168,7 @@ def keyframes(scenario, samples: int) -> tuple[float, int, int]:
     undriven joints' initial rates: the slow motion plays the fastest motion at ``SCREEN_FREQUENCY``, and a
     faster elastic motion, only known after the run, slows it down more); the estimate is their geometric mean,
     within the square root of their ratio of either."""
-    from .viz.scene import KEYFRAMES_PER_SECOND, MAX_FRAMES, SCREEN_FREQUENCY, nice_ceil
+    from .playback import KEYFRAMES_PER_SECOND, MAX_FRAMES, SCREEN_FREQUENCY, nice_ceil
     sv = scenario.solver
     most = max(1, min(samples, MAX_FRAMES))
     spin = 0.0
@@ -220,7 +220,7 @@ def memory_estimate(scenario, drawn: dict[str, int] | None = None) -> MemoryEsti
     once they are known (else estimated from the description)."""
     sv = scenario.solver
     samples = int(math.floor(sv.t_end / sv.output_step + 1e-9)) + 2 if sv.output_step > 0 else 2
-    from .viz.scene import MAX_MORPH_TARGETS
+    from .playback import MAX_MORPH_TARGETS
     setup, per_sample = 0.0, 0
     big, big_n = "", 0
     vertices = 0.0                                  # drawn vertices, weighted by the copies the animation keeps
@@ -682,7 +682,7 @@ def _outputs(model, problem, scenario, t_out: np.ndarray, speed: float) -> tuple
     """({part: seconds}, {body: drawn vertices}) of what a run does after the integration: the measurements
     (timed on ``OUTPUT_PROBE`` samples of the initial state), the results file, and the animation and the
     plots (drawn at the same time, by this process and the plot worker: the longer counts)."""
-    from .engine import collect
+    from .collect import collect
     n = len(t_out)
     k1, k2 = OUTPUT_PROBE
     Y = np.tile(np.asarray(problem.y0, float), (min(n, k2), 1))
@@ -835,7 +835,7 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
     """The run's cost (module docstring); ``method`` the integrator that will run (default: the scenario's),
     ``built_s`` the wall time the build took (s), ``outputs``: also estimate the outputs (measurements, files,
     animation, plots) and the peak memory."""
-    from .engine import output_times
+    from .problem import output_times
     t_start = time.perf_counter()
     c_start = _cpu()
     sv = scenario.solver

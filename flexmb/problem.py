@@ -33,3 +33,12 @@ class Problem:
     forcing: tuple | None = None                    # (A, b0, [(ν, u, w)]): ẏ = A y + b0 + Σ u cos νt + w sin νt
     corotation: object | None = None                # forcing is in z = G(t) y (``flexmb.system.Corotation``)
     drift: dict = field(default_factory=lambda: {"position": 0.0, "velocity": 0.0, "projections": 0})
+
+
+def output_times(t_end: float, step: float) -> np.ndarray:
+    """0, step, 2 step, ..., t_end (t_end always included), (n,) s: the times a run records."""
+    n = int(np.floor(t_end / step + 1e-9))
+    t = np.arange(n + 1) * step
+    if t_end - t[-1] > 1e-12 * max(1.0, t_end):
+        t = np.append(t, t_end)
+    return t

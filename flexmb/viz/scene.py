@@ -48,31 +48,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..playback import KEYFRAMES_PER_SECOND, MAX_FRAMES, MAX_MORPH_TARGETS, SCREEN_FREQUENCY, nice_ceil  # noqa: F401
 from ..surface import SurfaceMesh
 from .commands import ROOT, animation_command, anchor_positions, matrix_list, mesh_object, node_track
 from .markers import element_markers, frame_markers
 from .mesh import drawing_mesh
 
-MAX_MORPH_TARGETS = 8
 TARGET_DEFLECTION = 0.07
 SMALL_TRANSLATION = 0.05
-KEYFRAMES_PER_SECOND = 30.0
-MAX_FRAMES = 6000
 NEGLIGIBLE = 1e-9          # a coordinate below this fraction of its body's largest is not drawn
-SCREEN_FREQUENCY = 2.0                             # (Hz) fastest motion on screen
 
 
 # ---------------------------------------------------------------------------- small helpers
-def nice_ceil(x: float) -> float:
-    """Smallest 1, 2 or 5 times a power of ten that is >= x (x > 0)."""
-    e = math.floor(math.log10(x))
-    for m in (1, 2, 5, 10):
-        v = m * 10.0 ** e
-        if v >= x * (1 - 1e-12):
-            return float(v)
-    return float(10.0 ** (e + 1))
-
-
 def nice_floor(x: float) -> float:
     """Largest 1, 2 or 5 times a power of ten that is <= x (x > 0)."""
     e = math.floor(math.log10(x))
