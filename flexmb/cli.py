@@ -290,6 +290,8 @@ def _check(args) -> int:
                if getattr(sc, k, {})]
     counts.append((_elastic_count(sc), "elastic coordinate", "elastic coordinates"))
     what = "(" + ", ".join(f"{n} {one if n == 1 else many}" for n, one, many in counts) + ")"
+    for w in getattr(sc, "warnings", ()):         # what the loader accepted but the user should know (as run says)
+        _err(f"flexmb: warning: {w}")
     if not args.build:
         memory = importlib.import_module("flexmb.budget").check_memory(sc)
         print(f"OK: {sc.name} {what}: valid")

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .storage import atomic_write
+
 TWO_PI = 2.0 * np.pi
 
 
@@ -90,7 +92,7 @@ def run(args, load_scenario) -> int:
         if resp is not None:
             from .viz.campbell import plot_bode
             files.append(plot_bode(resp, out / "bode.png", title=title))
-        (out / "modes.json").write_text(json.dumps(data, indent=1) + "\n")
+        atomic_write(out / "modes.json", lambda f: f.write(json.dumps(data, indent=1) + "\n"), mode="w")
         files.append(out / "modes.json")
     if args.json:
         print(json.dumps(data))

@@ -961,15 +961,16 @@ def dataset(axes: list[Axis], cases: list[Case], outcomes: list[dict], *, zip_ax
 
 
 def write_dataset(ds, path: Path) -> Path:
-    """Write atomically (a temporary file renamed into place)."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf", invalid_netcdf=True)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    """Write all or nothing (``flexmb.storage.atomic_write``: a temporary file renamed into place)."""
+    from .storage import atomic_write
+    return atomic_write(Path(path), lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf", invalid_netcdf=True),
+                        mode="path")
+
+
+def _save_figure(fig, path) -> Path:
+    """``fig`` as the PNG ``path``, written all or nothing."""
+    from .storage import atomic_write
+    return atomic_write(Path(path), lambda f: fig.savefig(f, format="png"))
 
 
 def plot_sweep(ds, path: Path, *, title: str = "") -> Path:
@@ -1017,10 +1018,7 @@ def plot_sweep(ds, path: Path, *, title: str = "") -> Path:
     ax.set_title((title + "\n" if title else "") + "sweep: largest elastic amplitude per case", fontsize=10)
     ax.grid(True, alpha=0.4)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    return path
+    return _save_figure(fig, path)
 
 
 def _base(scenario, overrides):
@@ -1199,6 +1197,4 @@ def plot_critical_speed_map(ds, path: Path, *, title: str = "") -> Path:
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _save_figure(fig, path)

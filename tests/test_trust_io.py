@@ -861,3 +861,32 @@ def test_a_failing_plot_write_leaves_the_earlier_plot(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="No space left"):
         plot_results(res, tmp_path)
     assert {p.name: p.read_bytes() for p in (tmp_path / "plots").iterdir()} == before
+
+
+# --------------------------------------------------------------------------- the class: one way to write a file
+
+_WRITES = re.compile(r"\.savefig\(|\.write_text\(|\.write_bytes\(|\.to_netcdf\(|np\.save[z]?\(|\.tofile\(|"
+                     r"\bopen\([^)]*['\"][wax]b?\+?['\"]|h5py\.File\([^)]*['\"][wax]['\"]")
+
+
+def test_every_file_the_package_writes_goes_through_atomic_write():
+    """No module of flexmb writes a file but through ``flexmb.storage.atomic_write`` (a temporary name, renamed
+    into place when complete): each line that writes (savefig, write_text, to_netcdf, numpy's save, open for
+    writing, an h5py file opened for writing) is inside an ``atomic_write(...)`` call, or is one of the listed
+    writes that are not files of a run (the null device; HDF5's in-memory image, which ``Results.save`` hands to
+    atomic_write). A new writer that bypasses it fails here."""
+    import flexmb
+    root = Path(flexmb.__file__).parent
+    allowed = {("viz/live.py", "os.devnull"), ("results.py", 'driver="core", backing_store=False')}
+    bad = []
+    for path in sorted(root.rglob("*.py")):
+        rel = path.relative_to(root).as_posix()
+        if rel == "storage.py":
+            continue
+        for no, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if not _WRITES.search(line) or "atomic_write(" in line:
+                continue
+            if any(rel == f and token in line for f, token in allowed):
+                continue
+            bad.append(f"flexmb/{rel}:{no}: {line.strip()}")
+    assert not bad, "writes that bypass flexmb.storage.atomic_write:\n" + "\n".join(bad)

@@ -425,6 +425,17 @@ def test_the_loader_warnings_reach_the_results(tmp_path):
     assert any("accepted by allow_negative" in w for w in res.warnings), res.warnings
 
 
+def test_flexmb_check_prints_the_loader_warnings(tmp_path, capsys):
+    """``flexmb check`` (plain and --build) says what the loader accepted with a warning, as ``run`` does."""
+    from flexmb import cli
+    path = write(tmp_path, ROTOR.replace("t_end: 0.5 s", "t_end: 0.1 s") + BUSH.format(
+        keys="stiffness: [1 N/m, -1 N/m, 1 N/m], allow_negative: true"))
+    for extra in ([], ["--build"]):
+        assert cli.main(["check", str(path), *extra]) == 0
+        err = capsys.readouterr().err.splitlines()
+        assert len(err) == 1 and err[0].startswith("flexmb: warning: ") and "accepted by allow_negative" in err[0], err
+
+
 # --------------------------------------------------------------------------- 8: magnitudes and singular inertia
 
 @pytest.mark.parametrize("override, key, shown", [

@@ -10,6 +10,12 @@ _COLORS = ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:brown", "tab:o
 _MARK = {"forward": "^", "backward": "v", "": "o"}
 
 
+def _save(fig, path) -> Path:
+    """``fig`` as the PNG ``path``, written all or nothing (``flexmb.storage.atomic_write``)."""
+    from ..storage import atomic_write
+    return atomic_write(Path(path), lambda f: fig.savefig(f, format="png"))
+
+
 def _figure(size):
     from matplotlib.figure import Figure
     fig = Figure(figsize=size, dpi=150)
@@ -26,9 +32,7 @@ def _finish(fig, ax, path, *, ylabel: str, title: str, legend_loc: str, zero_lin
     ax.grid(True, alpha=0.4)
     ax.legend(fontsize=7, loc=legend_loc, markerscale=2)
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _save(fig, path)
 
 
 _PLANE_MARK = {"out-of-plane": "^", "in-plane": "s", "": "o"}
@@ -197,6 +201,4 @@ def plot_bode(resp, path, *, title: str = "") -> Path:
         ax.grid(True, alpha=0.4, which="both")
         ax.legend(fontsize=7)
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _save(fig, path)
