@@ -1,6 +1,6 @@
 """The estimates hold on every shipped scenario: each one run through ``flexmb run`` in a subprocess (the long
-ones cut short, the estimate then being the estimate of that cut), its wall time and peak memory (ru_maxrss
-of the process and the children it waited for, the plot worker included) within 2x of the estimate the run
+ones cut short, the estimate then being the estimate of that cut), its wall time and peak memory (the
+run's own peak resident memory, VmHWM, or its plot worker's if larger) within 2x of the estimate the run
 itself made before it integrated (``summary.json``: ``work_estimate.run_s``, ``peak_memory_bytes``).
 
 The 2x is the issue's goal. Each run's estimate is made in its own process, at its start: the machine's load
@@ -32,22 +32,40 @@ CUTS = {                       # t_end of the scenarios whose full run takes mor
 FACTOR = 2.0                   # the issue's goal: estimates within 2x of what a run takes
 
 
+_REPORTING = """
+import resource, sys
+from flexmb.cli import main
+code = main(sys.argv[2:])
+with open("/proc/self/status") as f:        # this process's peak since its exec (its own memory only)
+    hwm = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss     # the plot worker (kB)
+with open(sys.argv[1], "w") as f:
+    f.write(f"{hwm} {kids}")
+sys.exit(code)
+"""
+"""``flexmb run`` that writes its own peak resident memory (kB) and its children's on exit. Not the rusage of the
+test's child: ru_maxrss survives exec, and a child spawned from pytest (vfork, then exec) starts with pytest's
+own peak, several hundred MB late in the suite, which is not the run's."""
+
+
 def _run(path: Path, out: Path) -> dict:
-    """Run ``flexmb run`` on ``path`` in a subprocess; (wall s, peak resident MB, summary)."""
-    args = [sys.executable, "-m", "flexmb", "run", str(path), "--out", str(out), "--quiet"]
+    """Run ``flexmb run`` on ``path`` in a subprocess; (wall s, peak resident bytes, processor s, summary)."""
+    report = out.with_suffix(".peak")
+    args = [sys.executable, "-c", _REPORTING, str(report), "run", str(path), "--out", str(out), "--quiet"]
     if path.stem in CUTS:
         args += ["--set", f"solver.t_end={CUTS[path.stem]}"]
     env = dict(os.environ)
     env["PYTHONPATH"] = str(REPO) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     t0 = time.perf_counter()
     proc = subprocess.Popen(args, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)          # this child's own rusage (it waited for the plot worker)
+    _, status, usage = os.wait4(proc.pid, 0)          # this child's processor time (it waited for the plot worker)
     wall = time.perf_counter() - t0
     err = proc.stderr.read().decode()
     proc.stderr.close()
     assert os.waitstatus_to_exitcode(status) == 0, err
+    own, kids = (int(x) for x in report.read_text().split())
     summary = json.loads((out / "summary.json").read_text())
-    return {"wall": wall, "rss": usage.ru_maxrss * 1024.0, "cpu": usage.ru_utime + usage.ru_stime, "summary": summary}
+    return {"wall": wall, "rss": max(own, kids) * 1024.0, "cpu": usage.ru_utime + usage.ru_stime, "summary": summary}
 
 
 @pytest.mark.slow

@@ -343,7 +343,7 @@ def test_unknown_key_with_did_you_mean():
     line = _line_of("bad_unknown_key.yaml", "rtoll:")
     assert _one(_f("bad_unknown_key.yaml")) == (
         f"{_f('bad_unknown_key.yaml')}:{line}:3: solver.rtoll: unknown key 'rtoll'; "
-        f"did you mean 'rtol'? valid keys: t_end, output_step, rtol, atol, method, step, rho_inf")
+        f"did you mean 'rtol'? valid keys: t_end, output_step, rtol, atol, method, step, rho_inf, max_wall_time")
 
 
 def test_misspelt_driver():
