@@ -471,6 +471,11 @@ def _modal_time_scale(model) -> TimeScale:
 
 
 # -------------------------------------------------------------------------------------------- machine speed
+CONTENTION_WINDOWS_S = 0.5
+"""Processor seconds of integration and measurements above which the contention is also sampled in timed windows
+(20 ms of work); a shorter run takes it from the estimate's own work, the process's history and the load average
+alone: a contention misjudged by 2x there changes the run's wall time by less than its start-up's spread."""
+
 _cpu = time.thread_time
 """Costs are measured in the processor time of this thread (``time.thread_time``: microseconds to read, where
 the process-wide clock took up to milliseconds here): stable from one call to the next whatever else runs on
@@ -489,17 +494,25 @@ def _reference_work() -> float:
     return acc
 
 
+_SPEED: list[float] = []
+"""``machine_speed()`` of this process, measured once (a processor's speed does not change within a process,
+and a sweep that runs its cases in one process pays for the measurement once)."""
+
+
 def machine_speed(repeats: int = 5) -> float:
     """This machine's processor time for a unit of work relative to the calibration machine's (> 1: slower):
     the median of ``repeats`` processor-time measurements of ``_reference_work`` (processor time: what other
-    processes take of the machine does not count here, see ``contention``)."""
+    processes take of the machine does not count here, see ``contention``); measured once per process."""
+    if _SPEED:
+        return _SPEED[0]
     _reference_work()                                # warm
     times = []
     for _ in range(repeats):
         t0 = _cpu()
         _reference_work()
         times.append(_cpu() - t0)
-    return float(np.median(times)) / REFERENCE_S
+    _SPEED.append(float(np.median(times)) / REFERENCE_S)
+    return _SPEED[0]
 
 
 # -------------------------------------------------------------------------------------------- probes
@@ -874,7 +887,8 @@ def work_estimate(model, problem, scenario, method: str | None = None, built_s: 
         out_parts, mem = _outputs(model, problem, scenario, t_out, speed)
         est.memory = mem
     wall, cpu = time.perf_counter() - t_start, _cpu() - c_start
-    load = est.contention = contention(wall, cpu)
+    work_cpu = cpu_s + (out_parts["measurements"] if outputs and math.isfinite(cpu_s) else 0.0)
+    load = est.contention = contention(wall, cpu, samples=2 if work_cpu > CONTENTION_WINDOWS_S else 0)
     est.seconds = cpu_s * load
     est.rhs_s = rhs_s * load
     if outputs and math.isfinite(cpu_s):
