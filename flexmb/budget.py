@@ -471,10 +471,12 @@ def _modal_time_scale(model) -> TimeScale:
 
 
 # -------------------------------------------------------------------------------------------- machine speed
-CONTENTION_WINDOWS_S = 0.5
+CONTENTION_WINDOWS_S = 2.0
 """Processor seconds of integration and measurements above which the contention is also sampled in timed windows
-(20 ms of work); a shorter run takes it from the estimate's own work, the process's history and the load average
-alone: a contention misjudged by 2x there changes the run's wall time by less than its start-up's spread."""
+(20 ms of work, most of a short run's estimate); a shorter run takes it from the estimate's own work, the
+process's history and the load average alone (tests/test_estimates.py holds either within 2x of the runs).
+With 0.5 s the seed shaft's run-up benchmark (0.6 s of integration) paid 20 ms for it, its ratio to the bare
+equations 1.50 -> 1.59."""
 
 _cpu = time.thread_time
 """Costs are measured in the processor time of this thread (``time.thread_time``: microseconds to read, where
@@ -652,10 +654,12 @@ def _integration(model, problem, scenario, method: str, t_out: np.ndarray, scale
         steps = float(max(first.steps, 1))
     else:
         steps = _steps_from([first], float(t_out[-1]))
-        if model.fast_prescribed and _time_varying(model):
-            # speeds that change over the run change the step: the middle and the end are probed too, from
-            # the initial state; that sudden start overestimates the vibration a ramp builds up, and t = 0 alone
-            # underestimates the faster end: the two extrapolations are averaged geometrically
+        held = math.isfinite(scale.rate) and first.h * scale.rate > 0.5 * DOP853_STABILITY
+        if model.fast_prescribed and _time_varying(model) and not held:
+            # speeds that change over the run change an accuracy-held step: the middle and the end are probed
+            # too, from the initial state; that sudden start overestimates the vibration a ramp builds up, and
+            # t = 0 alone underestimates the faster end: the two extrapolations are averaged geometrically (a
+            # step held by stability stays the fastest mode's, whatever the speed: not probed again)
             for f in (0.5, 0.9):
                 j = int(np.searchsorted(t_out, t_out[0] + f * T))
                 if 0 < j < len(t_out) - 1:
