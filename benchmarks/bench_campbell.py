@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 from builders import seed_scenario, shaft_body  # noqa: E402
 
-from flexmb.linear import Linearizer, modes  # noqa: E402
+from flexmb.analysis.modes import Linearizer, modes  # noqa: E402
 from timing import write_json  # noqa: E402
 
 

@@ -31,8 +31,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tests"))
 
 import flexmb  # noqa: E402
-from flexmb.engine import prepare  # noqa: E402
-from flexmb.system import make_problem  # noqa: E402
+from flexmb.run.engine import prepare  # noqa: E402
+from flexmb.model.system import make_problem  # noqa: E402
 
 SCEN = os.path.join(HERE, "..", "scenarios")
 

@@ -67,7 +67,7 @@ def main(argv=None):
         t0 = time.perf_counter()
         q_peer, nfev = peer(np.asarray(res.time), sc.solver.rtol, 1e-15)
         theirs = min(theirs, time.perf_counter() - t0)
-    from flexmb.engine import output_times, preflight
+    from flexmb.run.engine import output_times, preflight
     from flexmb.solve.integrate import integrate
     model, y0, _, problem, method, _ = preflight(sc)
     t_out = output_times(sc.solver.t_end, sc.solver.output_step)

@@ -40,7 +40,7 @@ from exudyn_ffrf import (DT, Q0, RPM, T_END, TARGET, ExactFFRF, ffrf_arguments, 
 from timing import per_call, write_json  # noqa: E402
 
 import flexmb  # noqa: E402
-from flexmb.engine import output_times, preflight  # noqa: E402
+from flexmb.run.engine import output_times, preflight  # noqa: E402
 from flexmb.solve.integrate import integrate  # noqa: E402
 
 SCEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios", "shaft_const_2250.yaml")

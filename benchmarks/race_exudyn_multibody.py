@@ -71,7 +71,7 @@ from exudyn_ffrf import rel_err, start_race  # noqa: E402
 from timing import write_json  # noqa: E402
 
 import flexmb  # noqa: E402
-from flexmb.engine import output_times, preflight  # noqa: E402
+from flexmb.run.engine import output_times, preflight  # noqa: E402
 from flexmb.shapes import shape_set  # noqa: E402
 from flexmb.solve.integrate import integrate  # noqa: E402
 

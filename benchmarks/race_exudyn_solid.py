@@ -67,10 +67,10 @@ atexit.register(shutil.rmtree, CACHE_DIR, True)
 os.environ["FLEXMB_CACHE"] = CACHE_DIR       # a fresh, empty cache: the first build is a cold one
 
 import flexmb  # noqa: E402
-from flexmb.engine import output_times, preflight  # noqa: E402
+from flexmb.run.engine import output_times, preflight  # noqa: E402
 from flexmb.shapes import shape_set  # noqa: E402
-from flexmb.meshes import cylinder_mesh, node_positions, surface_nodes, within  # noqa: E402
-from flexmb.shapes.fe_solid import assemble  # noqa: E402
+from flexmb.numerics.meshes import cylinder_mesh, node_positions, surface_nodes, within  # noqa: E402
+from flexmb.shapes.solid_elements import assemble  # noqa: E402
 from flexmb.solve.integrate import integrate  # noqa: E402
 
 SCEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios", "shaft_base_solid.yaml")

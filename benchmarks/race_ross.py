@@ -39,7 +39,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from timing import write_json  # noqa: E402
 
 import flexmb  # noqa: E402
-from flexmb.linear import Linearizer, modes, unbalance_response  # noqa: E402
+from flexmb.analysis.modes import Linearizer, modes, unbalance_response  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 SCEN = os.path.join(ROOT, "scenarios", "rotor_two_disks.yaml")

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 import flexmb
-from flexmb.linear import modes
+from flexmb.analysis.modes import modes
 from flexmb.viz.campbell import plot_campbell, plot_relative_difference, plot_stability
 
 HERE = Path(__file__).resolve().parent
@@ -108,8 +108,8 @@ def kane():
 
 
 def rotors():
-    from flexmb.linear import unbalance_response
-    from flexmb.sweeps import modes_sweep, plot_critical_speed_map
+    from flexmb.analysis.modes import unbalance_response
+    from flexmb.analysis.sweep import modes_sweep, plot_critical_speed_map
     from flexmb.viz.campbell import plot_bode
     sr = flexmb.load(SC / "stepped_rotor.yaml")
     plot_bode(unbalance_response(sr, np.linspace(0, 15000, 301) * np.pi / 30), HERE / "stepped_rotor_bode.png",

@@ -21,11 +21,11 @@ def _submodules() -> frozenset:
 
 
 def __getattr__(name):
-    """``flexmb.Results`` and every submodule (``flexmb.linear.unbalance_response``, ``flexmb.sweeps``, ...),
+    """``flexmb.Results`` and every submodule (``flexmb.analysis.modes.unbalance_response``, ``flexmb.analysis.sweep``, ...),
     imported when first asked for: ``flexmb --help`` and ``check`` import none of them, and a documented call
-    such as ``flexmb.linear.unbalance_response(sc, speeds)`` works after a plain ``import flexmb``."""
+    such as ``flexmb.analysis.modes.unbalance_response(sc, speeds)`` works after a plain ``import flexmb``."""
     if name == "Results":
-        from .results import Results
+        from .results.data import Results
         return Results
     if name in _submodules():
         import importlib
@@ -41,7 +41,7 @@ def load(path, overrides=None):
 
 def simulate(scenario, *, progress=None):
     """Integrate a scenario in time; returns ``Results`` (raises ``SimulationFailed``)."""
-    from .engine import simulate as _simulate
+    from .run.engine import simulate as _simulate
     return _simulate(scenario, progress=progress)
 
 
@@ -50,15 +50,15 @@ def sweep(scenario, vary, *, client=None, **kw):
     process pool, or on the Dask cluster of ``client`` (a ``distributed.Client``); returns the xarray Dataset
     (``max_abs``, ``status``, ``message``, one dimension per key) also written to ``<out>/sweep.h5``. Keywords:
     ``out``, ``workers``, ``scheduler``, ``zip``, ``keep``, ``retries``, ``overrides`` (as for ``load``: a dict
-    ``{dotted.key: value}`` or a list of ``"KEY=VALUE"``) (see ``flexmb.sweeps.sweep``). Run again with the
+    ``{dotted.key: value}`` or a list of ``"KEY=VALUE"``) (see ``flexmb.analysis.sweep.sweep``). Run again with the
     same arguments, it resumes: only cases that finished, with every file they read unchanged, are read back.
-    Ctrl-C, SIGTERM or SIGHUP raise ``flexmb.sweeps.SweepInterrupted`` (a ``KeyboardInterrupt``)."""
-    from .sweeps import sweep as _sweep
+    Ctrl-C, SIGTERM or SIGHUP raise ``flexmb.analysis.sweep.SweepInterrupted`` (a ``KeyboardInterrupt``)."""
+    from .analysis.sweep import sweep as _sweep
     return _sweep(scenario, vary, client=client, **kw)
 
 
 def modes(scenario, speeds=None, frame=None, *, joint=None):
     """Whirl frequencies and growth rates about steady spin; returns ``flexmb.modes.Campbell``
     (``.speeds``, ``.frequencies``, ``.growth_rates``, ``.whirl``, ``.critical_speeds``)."""
-    from .linear import modes as _modes
+    from .analysis.modes import modes as _modes
     return _modes(scenario, speeds, frame, joint=joint)

@@ -46,6 +46,6 @@ class ModelBreakdown(RuntimeError):
 
 
 class ModelNotPrepared(RuntimeError):
-    """A flexmb bug, not bad input: a model part used before ``flexmb.prepare.prepare`` bound it (a force
+    """A flexmb bug, not bad input: a model part used before ``flexmb.model.prepare.prepare`` bound it (a force
     element's default free length, a constraint's equations, taken from the initial configuration), or
     bound or changed after the model was frozen."""

@@ -3,9 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexmb.scenario.spec import (BeamModes, BodyInitial, BodyKind, BodySpec, Boundary, DriverSpec,
-                                  FreeJointInitial, Geometry, JointSpec, JointType, Material,
-                                  RotaryInertia, Scenario, Section, SolverSpec)
+from flexmb.scenario.spec import BeamModes, BodyInitial, BodyKind, BodySpec, Boundary, DriverSpec, FreeJointInitial, Geometry, JointSpec, JointType, Material, RotaryInertia, Scenario, Section, SolverSpec
 
 # The seed paper's shaft (section 8.2): d = 0.020 m, l = 1 m, E = 2.07e11 Pa, rho = 7700 kg/m^3.
 SEED_D, SEED_L, SEED_E, SEED_RHO = 0.020, 1.0, 2.07e11, 7700.0
@@ -58,9 +56,9 @@ class Sim:
     ``energy(t, y)``, ``momentum(t, y)``."""
 
     def __init__(self, scenario):
-        from flexmb.dynamics import make_data
-        from flexmb.engine import prepare
-        from flexmb.system import make_problem
+        from flexmb.model.dynamics import make_data
+        from flexmb.run.engine import prepare
+        from flexmb.model.system import make_problem
         self.model, self.y0, self.consistency = prepare(scenario)
         self.problem = make_problem(self.model, self.y0)
         self.rhs = self.problem.rhs
@@ -73,11 +71,11 @@ class Sim:
         return self.y0.copy()
 
     def energy(self, t, y):
-        from flexmb.measure import total_energy
+        from flexmb.run.measure import total_energy
         return total_energy(self.model, self.data, t, y)
 
     def momentum(self, t, y):
-        from flexmb.measure import momentum
+        from flexmb.run.measure import momentum
         return momentum(self.model, self.data, t, y)
 
 

@@ -1,6 +1,6 @@
-"""Every dotted Python name the README documents (``flexmb.linear.unbalance_response``, ``flexmb.Results.load``,
+"""Every dotted Python name the README documents (``flexmb.analysis.modes.unbalance_response``, ``flexmb.Results.load``,
 ...) resolves after a plain ``import flexmb`` in a fresh interpreter, as a user would write it. Before 0.7,
-``flexmb.linear`` raised AttributeError unless the submodule had been imported by something else first."""
+``flexmb.analysis.modes`` raised AttributeError unless the submodule had been imported by something else first."""
 from __future__ import annotations
 
 import re
@@ -19,7 +19,7 @@ def documented_names() -> list[str]:
 
 def test_readme_names_resolve_after_plain_import():
     names = documented_names()
-    assert "flexmb.linear.unbalance_response" in names      # the README's call the issue names
+    assert "flexmb.analysis.modes.unbalance_response" in names      # the README's call the issue names
     code = ("import flexmb, functools, sys\n"
             "bad = []\n"
             f"for n in {names!r}:\n"
@@ -33,16 +33,20 @@ def test_readme_names_resolve_after_plain_import():
 
 
 def test_every_submodule_is_an_attribute_and_unknown_names_are_not():
-    code = ("import flexmb, pkgutil\n"
-            "names = [m.name for m in pkgutil.iter_modules(flexmb.__path__) if not m.name.startswith('_')]\n"
-            "assert 'linear' in names and 'sweeps' in names, names\n"
+    """Every module of the package, at any depth (``flexmb.analysis.modes``, ``flexmb.run.engine``, ...), is reached
+    by attributes from a plain ``import flexmb``; an unknown name is still an AttributeError."""
+    code = ("import flexmb, functools, pkgutil\n"
+            "names = [m.name for m in pkgutil.walk_packages(flexmb.__path__, 'flexmb.')\n"
+            "         if not m.name.rsplit('.', 1)[-1].startswith('_')]\n"
+            "assert 'flexmb.analysis.modes' in names and 'flexmb.run.engine' in names, names\n"
             "for n in names:\n"
-            "    assert getattr(flexmb, n).__name__ == 'flexmb.' + n\n"
-            "try:\n"
-            "    flexmb.no_such_thing\n"
-            "except AttributeError:\n"
-            "    pass\n"
-            "else:\n"
-            "    raise SystemExit('flexmb.no_such_thing resolved')\n")
+            "    assert functools.reduce(getattr, n.split('.')[1:], flexmb).__name__ == n, n\n"
+            "for bad in ('flexmb.no_such_thing', 'flexmb.run.no_such_thing'):\n"
+            "    try:\n"
+            "        functools.reduce(getattr, bad.split('.')[1:], flexmb)\n"
+            "    except AttributeError:\n"
+            "        pass\n"
+            "    else:\n"
+            "        raise SystemExit(bad + ' resolved')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert out.returncode == 0, out.stdout + out.stderr

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.linear import Linearizer, modes
+from flexmb.analysis.modes import Linearizer, modes
 
 ROOT = Path(__file__).resolve().parents[1]
 RPM = 2 * np.pi / 60
@@ -120,7 +120,7 @@ def test_unbalance_response_of_the_slightly_unbalanced_modes_reduced_rotor(tmp_p
     matrices change by the departure, 3e-9) and its modes are the balanced rotor's (frequencies to 1e-7)."""
     p = tmp_path / "overhung.yaml"
     p.write_text(OVERHUNG)
-    from flexmb.linear import unbalance_response
+    from flexmb.analysis.modes import unbalance_response
     speeds = np.linspace(500, 6000, 12) * RPM
     U = []
     for e in (0.01, 0.02):

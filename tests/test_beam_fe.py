@@ -13,9 +13,8 @@ import pytest
 import flexmb
 from flexmb import cli
 from flexmb.bodies import build_body
-from flexmb.scenario.spec import (BeamFE, BeamSegment, BeamTheory, BodyKind, BodySpec, Material, NodeSupport,
-                                  Reduction, RigidDisk, Section)
-from flexmb.shapes import fe_beam
+from flexmb.scenario.spec import BeamFE, BeamSegment, BeamTheory, BodyKind, BodySpec, Material, NodeSupport, Reduction, RigidDisk, Section
+from flexmb.shapes import beam_elements as fe_beam
 from flexmb.shapes.beam_fe import BeamFEShapeSet, shear_coefficient
 
 from builders import check_fails_in_one_line
@@ -284,8 +283,8 @@ def test_free_floating_fe_body_on_a_clamped_node_conserves_energy_and_momentum()
     res = flexmb.simulate(sc)
     e = res.energy_summary()
     assert abs(e["balance_error"]) <= 1e-9 * abs(e["kinetic"]), e
-    from flexmb.engine import prepare
-    from flexmb.rotations import skew
+    from flexmb.run.engine import prepare
+    from flexmb.numerics.rotations import skew
     model = prepare(sc)[0]
     b = model.bodies[0]
     inv = b.dyn.inv

@@ -17,7 +17,7 @@ import pytest
 
 import flexmb
 from flexmb import cli
-from flexmb.budget import WARN_S, memory_estimate, work_estimate
+from flexmb.run.budget import WARN_S, memory_estimate, work_estimate
 from flexmb.errors import ModelError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -93,7 +93,7 @@ def test_fastest_time_scale_of_a_rotor_on_bushings_is_the_closed_form():
                                                 "bodies.rotor.com": "[0, 0, 0]"})    # balanced: no spin coupling
         from builders import Sim
 
-        from flexmb.budget import fastest_time_scale
+        from flexmb.run.budget import fastest_time_scale
         s = Sim(sc)
         scale = fastest_time_scale(s.model, s.problem)
         assert scale.rate == pytest.approx(math.sqrt((k1 + 800.0) / 10.0), rel=1e-6)
@@ -119,7 +119,7 @@ solver: {{t_end: 0.01 s, output_step: 1e-3 s, method: dop853}}
 """)
     from builders import Sim
 
-    from flexmb.budget import fastest_time_scale
+    from flexmb.run.budget import fastest_time_scale
     s = Sim(flexmb.load(path))
     scale = fastest_time_scale(s.model, s.problem)
     assert scale.rate == pytest.approx(math.pi / 2 * math.sqrt(2.07e11 / 7700), rel=1e-6)
@@ -136,7 +136,7 @@ def test_the_structural_linearisation_agrees_with_the_jacobian(monkeypatch, name
     crank turning at 150 rad/s, 1.1e-4)."""
     from builders import Sim
 
-    import flexmb.budget as budget
+    import flexmb.run.budget as budget
     s = Sim(flexmb.load(str(REPO / "scenarios" / f"{name}.yaml"), overrides=overrides))
     full = budget.fastest_time_scale(s.model, s.problem)
     monkeypatch.setattr(budget, "JACOBIAN_S", 0.0)
@@ -148,7 +148,7 @@ def test_the_wall_time_limit_is_the_users():
     """The limit is solver.max_wall_time (default 1 h): a limit below a short run's estimate refuses it, naming the
     key; one of 1e7 s (the longest time the loader takes) above the stiff rotor's
     estimate (a 1e14 N/m bushing: about ten days) lets it pass the preflight."""
-    from flexmb.engine import preflight
+    from flexmb.run.engine import preflight
     sc = _limited(MAIN, {"solver.t_end": "0.01 s"}, 1e-3)
     with pytest.raises(ModelError, match=r"shaft_base.yaml: this run would take about .* beyond the limit of 0.001 s "
                                          r"\(solver.max_wall_time\); expected .*a higher solver.max_wall_time"):
@@ -162,7 +162,7 @@ def test_the_wall_time_limit_is_the_users():
 def test_memory_estimate_counts_outputs_setup_libraries_and_animation():
     """The main job: 5001 samples (+1 for rounding) of 68 values, 4 copies: 10.9 MB of outputs; the set-up of
     5 modes is far smaller; the interpreter and libraries and the animation's keyframes are counted too."""
-    from flexmb.budget import ANIMATION_COPIES, BASE_BYTES, keyframes
+    from flexmb.run.budget import ANIMATION_COPIES, BASE_BYTES, keyframes
     est = memory_estimate(flexmb.load(MAIN))
     assert est.samples == 5002 and est.per_sample == 68
     assert est.outputs == pytest.approx(8 * 5002 * 68 * 4)
@@ -196,7 +196,7 @@ def test_memory_estimate_of_the_animation_is_within_2x_of_what_it_allocates():
 def test_work_estimate_brackets_the_steps(name):
     """The steps a run takes are at least the stability bound (DOP853's limit on the fastest time scale) and
     within 2x of the estimate (the probe runs the very integrator); the estimate is stored in the summary."""
-    from flexmb.engine import preflight
+    from flexmb.run.engine import preflight
     sc = flexmb.load(str(REPO / "scenarios" / f"{name}.yaml"), overrides={"solver.t_end": "0.02 s"})
     est = preflight(sc)[-1]
     res = flexmb.simulate(sc)
@@ -215,7 +215,7 @@ def test_integration_and_measurement_estimates_are_close_to_the_run():
     independent of the machine's load."""
     from builders import Sim
 
-    from flexmb.engine import collect, output_times
+    from flexmb.run.engine import collect, output_times
     from flexmb.solve.integrate import integrate
     sc = flexmb.load(str(REPO / "scenarios" / "arm_link_fall.yaml"), overrides={"solver.t_end": "0.05 s"})
     s = Sim(sc)
@@ -227,7 +227,7 @@ def test_integration_and_measurement_estimates_are_close_to_the_run():
     assert 0.8 < est.steps / res.steps < 1.25, (est.steps, res.steps)
     assert 0.5 < est.cpu_seconds / cpu < 2.0, (est.cpu_seconds, cpu)
 
-    from flexmb.engine import preflight
+    from flexmb.run.engine import preflight
     sc = flexmb.load(str(REPO / "scenarios" / "overhung_rotor.yaml"))
     model, _, _, problem, method, est = preflight(sc)
     assert method == "exact"
@@ -308,7 +308,7 @@ def test_a_run_the_probe_completes_is_not_integrated_twice():
     """A short run (33 steps of the slider crank) ends inside the estimate's probe: the run takes the probe's
     result, which is the very call the run would make - the same samples bit for bit, the same steps,
     evaluations and constraint drift as integrating it directly."""
-    from flexmb.engine import output_times, preflight
+    from flexmb.run.engine import output_times, preflight
     from flexmb.solve.integrate import integrate
     sc = flexmb.load(str(REPO / "scenarios" / "slider_crank.yaml"),
                      overrides={"solver.t_end": "0.004 s", "solver.output_step": "2e-4 s"})

@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 
 from flexmb import cli
-from flexmb.results import Results
+from flexmb.results.data import Results
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIO = str(REPO / "scenarios" / "shaft_base.yaml")

@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 
 import flexmb
-from flexmb.dynamics import accelerations, constraint_rows, kinematics, make_data
-from flexmb.engine import prepare
+from flexmb.model.dynamics import accelerations, constraint_rows, kinematics, make_data
+from flexmb.run.engine import prepare
 
 A, B, C, D = 0.1, 0.35, 0.3, 0.3        # crank, coupler, rocker, ground (m): a Grashof crank-rocker
 OMEGA = 10.0                             # (rad/s) crank speed
@@ -183,7 +183,7 @@ def test_spatial_closed_chain_matches_pinocchio_constraint_dynamics(tmp_path):
         np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-10 * max(np.abs(ref).max(), 1.0))
         # move along the mechanism for the next state
         y[:m.n_pos] += 0.1 * N[0]
-        from flexmb.initial import make_consistent
+        from flexmb.model.initial import make_consistent
         y, _ = make_consistent(m, data, y)
 
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.linear import Linearizer, modes, unbalance_response
+from flexmb.analysis.modes import Linearizer, modes, unbalance_response
 
 ROOT = Path(__file__).resolve().parents[1]
 RPM = 2 * np.pi / 60
@@ -71,7 +71,7 @@ def test_each_critical_speed_has_its_damping_from_the_eigenvalue_there():
     """The damping ratio and log decrement of each critical speed are those of the eigenvalue on the 1x line there
     (zeta = -Re/|lambda|, delta = -2 pi Re/Im, to 1e-6); too damped to matter exactly where zeta > 0.2 (API 684's
     amplification factor 1/(2 zeta) < 2.5), and the overdamped rotor has such speeds (flagged) and others."""
-    from flexmb.linear import TOO_DAMPED
+    from flexmb.analysis.modes import TOO_DAMPED
     sc = flexmb.load(TWO_DISKS, overrides=OVERDAMPED)
     camp = modes(sc, np.linspace(0.0, 6000 * RPM, 61), "inertial")
     lin = Linearizer(sc)

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb import signals
+from flexmb.scenario import signals
 from flexmb.elements import FORCES, MarkerState
-from flexmb.rotations import exp3
+from flexmb.numerics.rotations import exp3
 
 
 def _motion(rng):

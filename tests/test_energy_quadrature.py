@@ -1,12 +1,12 @@
-"""The energy balance's quadrature (``flexmb.measure``): the cumulative Simpson rule over the output
+"""The energy balance's quadrature (``flexmb.run.measure``): the cumulative Simpson rule over the output
 samples and its Richardson estimate, which the run reports beside the balance error."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from flexmb.measure import cumulative, quadrature_error
-from flexmb.results import Results
+from flexmb.run.measure import cumulative, quadrature_error
+from flexmb.results.data import Results
 
 
 @pytest.mark.parametrize("per_period", [5, 10, 40])

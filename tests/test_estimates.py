@@ -4,7 +4,7 @@ run's own peak resident memory, VmHWM, or its plot worker's if larger) within 2x
 itself made before it integrated (``summary.json``: ``work_estimate.run_s``, ``peak_memory_bytes``).
 
 The 2x is the issue's goal. Each run's estimate is made in its own process, at its start: the machine's load
-then (the contention, ``flexmb.budget.contention``) is part of it, so the comparison holds on a loaded machine
+then (the contention, ``flexmb.run.budget.contention``) is part of it, so the comparison holds on a loaded machine
 as long as the load does not change much during one run. The table of estimates and measurements is printed
 (pytest -s shows it), with the contention the estimate measured and the processor time the run took (its
 plot worker's included): a wall time far from its estimate with a processor time close to it is a load that

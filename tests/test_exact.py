@@ -12,7 +12,7 @@ import pytest
 import flexmb
 from builders import SEED_A, SEED_E, SEED_I, SEED_L, SEED_RHO, seed_scenario, shaft_body
 from flexmb import cli
-from flexmb.engine import simulate
+from flexmb.run.engine import simulate
 
 REPO = Path(__file__).resolve().parents[1]
 RPM = 2 * np.pi / 60

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from flexmb.shapes.fe_beam import assemble, frequencies, mass_rotary, mass_translational, stiffness
+from flexmb.shapes.beam_elements import assemble, frequencies, mass_rotary, mass_translational, stiffness
 
 E, G, RHO, L = 2.07e11, 7.96e10, 7700.0, 1.0
 

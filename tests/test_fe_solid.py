@@ -9,8 +9,8 @@ import pytest
 import scipy.sparse.linalg as sla
 
 from flexmb.errors import ModelError
-from flexmb.meshes import box_mesh, cylinder_mesh, flat_elements, mesh_volume
-from flexmb.shapes.fe_solid import assemble
+from flexmb.numerics.meshes import box_mesh, cylinder_mesh, flat_elements, mesh_volume
+from flexmb.shapes.solid_elements import assemble
 
 E, NU, RHO = 2.1e11, 0.3, 7800.0
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from builders import SEED_A, SEED_E, SEED_I, SEED_L, SEED_RHO, free_scenario, seed_scenario, shaft_body
-from flexmb.engine import simulate
+from flexmb.run.engine import simulate
 from flexmb.errors import ModelError
 from flexmb.scenario.spec import BodyInitial, SolverSpec
 

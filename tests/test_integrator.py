@@ -54,8 +54,8 @@ def test_lean_prescribed_rhs_equals_the_plain_one():
     import pytest
 
     import flexmb
-    from flexmb.dynamics import make_data, rhs, rhs_prescribed, rhs_prescribed_lean
-    from flexmb.engine import preflight
+    from flexmb.model.dynamics import make_data, rhs, rhs_prescribed, rhs_prescribed_lean
+    from flexmb.run.engine import preflight
     from flexmb.errors import ModelError
     repo = Path(__file__).resolve().parents[1]
     rng = np.random.default_rng(3)

@@ -5,9 +5,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from builders import SEED_E, SEED_RHO, Sim, free_scenario, shaft_body
-from flexmb.engine import simulate
-from flexmb.scenario.spec import (BodyKind, BodySpec, Geometry, JointSpec, JointType, Material, RigidInertia,
-                                  Scenario, ScalarJointInitial, Section, SolverSpec)
+from flexmb.run.engine import simulate
+from flexmb.scenario.spec import BodyKind, BodySpec, Geometry, JointSpec, JointType, Material, RigidInertia, Scenario, ScalarJointInitial, Section, SolverSpec
 
 
 def tube(**kw):

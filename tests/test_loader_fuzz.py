@@ -162,7 +162,7 @@ for n in range(N):
         try:
             sc = load_scenario(path)
             if "fe_solid" not in sc.resolved_yaml:          # a solid's build costs seconds: loaded is enough
-                from flexmb.engine import prepare
+                from flexmb.run.engine import prepare
                 try:
                     prepare(sc)
                 except ModelError as e:

@@ -2,7 +2,7 @@
 
 For every registered force element, constraint, driver, joint type and shape set, and each of its keys,
 a valid value (``CHANGES`` below) is put into a small scenario and the model is built
-(``flexmb.engine.prepare``); something observable must then differ from the scenario without that change:
+(``flexmb.run.engine.prepare``); something observable must then differ from the scenario without that change:
 the generalized accelerations and multipliers at a fixed non-trivial state, the mass matrix, the
 consistent initial state, each element's wrenches, energy and powers at that state, each driver's motion
 and the body points the model uses. The lists iterate over the registries and the declared keys, so a
@@ -51,8 +51,8 @@ def world(**extra) -> dict:
 
 
 def observe(tree: dict, tmp_path) -> list:
-    from flexmb.dynamics import accelerations, integrate_positions, kinematics, make_data, marker_kin
-    from flexmb.engine import prepare
+    from flexmb.model.dynamics import accelerations, integrate_positions, kinematics, make_data, marker_kin
+    from flexmb.run.engine import prepare
     path = tmp_path / f"s{len(list(tmp_path.iterdir()))}.yaml"
     path.write_text(yaml.safe_dump(tree, sort_keys=False))
     sc = load_scenario(str(path))

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.dynamics import kinematics, make_data, marker_kin
-from flexmb.engine import prepare
-from flexmb.rotations import exp3
+from flexmb.model.dynamics import kinematics, make_data, marker_kin
+from flexmb.run.engine import prepare
+from flexmb.numerics.rotations import exp3
 
 L = 1.0
 P = np.array([0.3, 0.004, -0.002])          # a point off the axis, inside the 20 mm section

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb import measure as measure_module
-from flexmb.engine import output_times, preflight
-from flexmb.measure import lean_applies, measure, measure_batched, measure_general, measure_prescribed
+from flexmb.run import measure as measure_module
+from flexmb.run.engine import output_times, preflight
+from flexmb.run.measure import lean_applies, measure, measure_batched, measure_general, measure_prescribed
 from flexmb.solve.integrate import integrate
 
 REPO = Path(__file__).resolve().parents[1]

@@ -9,9 +9,9 @@ from scipy.optimize import brentq
 
 import flexmb
 from builders import SEED_A, SEED_E, SEED_I, SEED_L, SEED_RHO, Sim, seed_scenario, shaft_body
-from flexmb.engine import simulate
+from flexmb.run.engine import simulate
 from flexmb.errors import ModelError
-from flexmb.linear import Linearizer, modes
+from flexmb.analysis.modes import Linearizer, modes
 from flexmb.scenario.spec import BodyInitial, Damping, Formulation, PointMass, SolverSpec
 
 REPO = Path(__file__).resolve().parents[1]
@@ -233,7 +233,7 @@ def test_complex_whirl_coordinate_equals_the_general_eigenproblem(name):
     eigenproblem's (eigenvectors for the sense) at every speed but 0 (where the pairs are degenerate and
     ``modes`` takes the senses from a tiny speed either way), to 1e-9 relative. A rotor that is not
     axisymmetric (one bending plane) keeps the general path."""
-    from flexmb.linear import Linearizer
+    from flexmb.analysis.modes import Linearizer
     lin = Linearizer(flexmb.load(str(REPO / "scenarios" / f"{name}.yaml")))
     assert lin._complex_split() is not None
     for w in (50.0, 300.0, 1000.0, 2500.0):
@@ -261,7 +261,7 @@ def test_undamped_gyroscopic_campbell_by_the_hermitian_pencil(name, hermitian):
     from pathlib import Path
 
     import flexmb
-    from flexmb.linear import Linearizer
+    from flexmb.analysis.modes import Linearizer
     sc = flexmb.load(Path(__file__).resolve().parents[1] / "scenarios" / name)
     assert (Linearizer(sc)._gyro is not None) is hermitian
     speeds = np.linspace(0.0, 3000.0, 41)
@@ -294,7 +294,7 @@ def test_batched_campbell_rows_equal_the_per_speed_rows(name, frame, monkeypatch
     critical speeds' grid from the same batch equal the per-speed ``_row`` / ``eigen`` path bit for bit: frequencies, growth rates, whirl labels (at rest from the tiny
     speed), kinds, planes and critical speeds."""
     import flexmb
-    from flexmb import linear
+    from flexmb.analysis import modes as linear
     sc = flexmb.load(str(REPO / "scenarios" / name))
     speeds = np.concatenate([[0.0], np.linspace(50.0, 3000.0, 37)])
     used, rows = [], linear.Linearizer.rows

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import flexmb
-from flexmb.output import write_run
+from flexmb.run.output import write_run
 from flexmb.viz.worker import PlotError, PlotWorker
 
 REPO = Path(__file__).resolve().parents[1]
@@ -66,7 +66,7 @@ def test_plotting_error_in_the_worker_fails_the_run(results, tmp_path):
 def test_the_file_keeps_what_the_plots_read(results, tmp_path):
     """The worker draws from results.h5: what the plots read from ``extra`` (the driven joints, which
     mark a joint panel 'driven') must come back from the file."""
-    from flexmb.results import Results
+    from flexmb.results.data import Results
     results.save(tmp_path / "r.h5")
     back = Results.load(tmp_path / "r.h5")
     assert back.extra["driven_joints"] == results.extra["driven_joints"]

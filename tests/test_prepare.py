@@ -1,4 +1,4 @@
-"""One prepare step for every verb (``flexmb.prepare.prepare``): the model is built, bound to its initial state
+"""One prepare step for every verb (``flexmb.model.prepare.prepare``): the model is built, bound to its initial state
 (constraints' equations, force elements' default free lengths) and frozen. ``flexmb modes`` used to build its
 own model and never bind the elements: a ``spring_damper`` without ``free_length`` crashed it (TypeError,
 exit 1)."""
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.linear import modes
+from flexmb.analysis.modes import modes
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -100,7 +100,7 @@ def test_modes_of_a_spinning_rotor_on_a_spring_without_free_length(tmp_path):
     for row in camp.frequencies:
         for k in (1e5, 4e5):
             assert np.min(np.abs(row - np.sqrt(2 * k / m))) <= 1e-6 * np.sqrt(2 * k / m)
-    from flexmb.linear import unbalance_response
+    from flexmb.analysis.modes import unbalance_response
     resp = unbalance_response(sc, np.array([100.0, 200.0]), {"disk": ("rotor", [0.25, 0.0, 0.0])})
     assert np.all(np.isfinite(resp.points["disk"]))
 
@@ -124,10 +124,10 @@ def test_modes_refuses_joint_elements_in_one_line(tmp_path, force):
 def test_prepared_model_is_frozen(tmp_path):
     """After prepare: re-assigning a model attribute, changing its arrays or tables, binding an element or a
     constraint again, or binding the model's constraints again raise."""
-    from flexmb.dynamics import kinematics, make_data, marker_kin
+    from flexmb.model.dynamics import kinematics, make_data, marker_kin
     from flexmb.errors import ModelNotPrepared
-    from flexmb.model import bind_constraints
-    from flexmb.prepare import prepare
+    from flexmb.model.build import bind_constraints
+    from flexmb.model.prepare import prepare
     model, y0, _ = prepare(flexmb.load(_write(tmp_path)))
     assert model.bound
     with pytest.raises(dataclasses.FrozenInstanceError):
@@ -158,10 +158,10 @@ def test_prepared_model_is_frozen(tmp_path):
 def test_unbound_parts_raise_a_clear_internal_error(tmp_path):
     """A model from build_model alone is unbound: a spring without free_length used there, or a constraint,
     raises ModelNotPrepared naming the element and what it lacks (not a TypeError from None arithmetic)."""
-    from flexmb.dynamics import kinematics, make_data, marker_kin
+    from flexmb.model.dynamics import kinematics, make_data, marker_kin
     from flexmb.errors import ModelNotPrepared
-    from flexmb.initial import raw_initial_state
-    from flexmb.model import build_model
+    from flexmb.model.initial import raw_initial_state
+    from flexmb.model.build import build_model
     model = build_model(flexmb.load(_write(tmp_path)))
     assert not model.bound
     data = make_data(model)

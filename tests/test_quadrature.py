@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 
 from flexmb.errors import ModelError
-from flexmb.quadrature import (OMEGA_SEGMENT, POINTS_PER_SEGMENT, line_rule, section_rule,
-                               volume_rule)
+from flexmb.numerics.quadrature import OMEGA_SEGMENT, POINTS_PER_SEGMENT, line_rule, section_rule, volume_rule
 from flexmb.scenario.spec import Geometry, Section
 
 CIRCLE = Section("circle", 0.04)

@@ -1,5 +1,5 @@
-"""The README's documented call of the unbalance response works as written: ``flexmb.linear.unbalance_response(sc,
-speeds)`` after a plain ``import flexmb`` in a fresh interpreter (it raised AttributeError unless flexmb.linear had
+"""The README's documented call of the unbalance response works as written: ``flexmb.analysis.modes.unbalance_response(sc,
+speeds)`` after a plain ``import flexmb`` in a fresh interpreter (it raised AttributeError unless flexmb.analysis.modes had
 been imported first), with the speeds as an array or any spec ``modes`` takes."""
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def _readme_call() -> str:
     """The README's Python expression for the unbalance response (the one place it is documented)."""
     text = (ROOT / "README.md").read_text()
-    calls = set(re.findall(r"`(flexmb\.linear\.unbalance_response\([^`]*\))`", text))
+    calls = set(re.findall(r"`(flexmb\.analysis\.modes\.unbalance_response\([^`]*\))`", text))
     assert len(calls) == 1, calls
     return calls.pop()
 
@@ -26,7 +26,7 @@ def test_readme_unbalance_response_call_in_a_fresh_interpreter():
     in a subprocess that imports nothing but flexmb; the disks' largest amplitude is at the 2821 rpm critical speed
     (grid of 100 rpm: within one step)."""
     call = _readme_call()
-    assert call == "flexmb.linear.unbalance_response(sc, speeds)"
+    assert call == "flexmb.analysis.modes.unbalance_response(sc, speeds)"
     code = "\n".join([
         "import json, numpy as np",
         "import flexmb",

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.results import BodyResult, JointResult, Results
+from flexmb.results.data import BodyResult, JointResult, Results
 
 N = 201
 T_END = 0.02

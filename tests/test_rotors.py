@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.linear import Linearizer, modes
+from flexmb.analysis.modes import Linearizer, modes
 
 from builders import check_fails_in_one_line
 
@@ -182,7 +182,7 @@ def test_unbalance_response_of_a_jeffcott_rotor_is_the_closed_form():
     2860 rpm through the critical speed (1350 rpm), to 2e-6. With E = 2.11e16 Pa the shaft's own flexibility
     is 1e-8 of the bearings' (its remainder near the resonance, amplified by k/(cΩ) ≈ 7, is 7e-7); with
     E = 2.11e14 Pa it is 100 times more (5.8e-5), which is how the remainder is known to be that."""
-    from flexmb.linear import unbalance_response
+    from flexmb.analysis.modes import unbalance_response
     sc = flexmb.load(JEFFCOTT, overrides={"bodies.rotor.material.youngs_modulus": "2.11e16 Pa",
                                           "bodies.rotor.material.shear_modulus": "8.12e15 Pa"})
     W = np.linspace(10, 300, 30)
@@ -199,7 +199,7 @@ def test_unbalance_response_of_a_jeffcott_rotor_is_the_closed_form():
 def _steady_error(overrides, speed=1000 * RPM, after=0.3):
     """Largest difference between the FFR time simulation's disk motion after ``after`` s and the unbalance
     response Re(U e^{iΩt}), relative to |U|."""
-    from flexmb.linear import unbalance_response
+    from flexmb.analysis.modes import unbalance_response
     sc = flexmb.load(JEFFCOTT, overrides=overrides)
     U = unbalance_response(sc, [speed]).points["disk"][0]
     res = flexmb.simulate(sc)
@@ -265,10 +265,10 @@ def test_fe_rotor_drawn_by_segment_with_its_disks():
     """The stepped rotor's surface: one tube per segment (its radius) and a disk per disk (radius and thickness
     of the solid disk of its inertia); the disks' vertices move rigidly with their section: S(P) = S(c) −
     [P − c]× Ψ(c) (c the disk's centre on the axis), to round-off."""
-    from flexmb.model import build_model
+    from flexmb.model.build import build_model
     from flexmb.shapes.beam_fe import disk_size
-    from flexmb.surface import body_mesh
-    from flexmb.rotations import skew
+    from flexmb.results.surface import body_mesh
+    from flexmb.numerics.rotations import skew
     model = build_model(flexmb.load(ROOT / "scenarios" / "stepped_rotor.yaml"))
     b = model.bodies[0]
     mesh = body_mesh(b.spec)
@@ -329,7 +329,7 @@ def test_critical_speed_map_varies_both_bearings_together():
     """``flexmb modes --vary 'forces.left.stiffness,forces.right.stiffness=...'`` sets both bearings to each value:
     at 1 MN/m the map's critical speeds are the single run's (829.9 and 2756.1 rpm for the 5.9.1 rotor), and
     they rise with the stiffness towards the pinned-shaft values."""
-    from flexmb.sweeps import modes_sweep
+    from flexmb.analysis.sweep import modes_sweep
     ds, camps = modes_sweep(str(SCEN), "forces.left.stiffness,forces.right.stiffness", "1e5, 1e6, 1e8 N/m",
                             speeds=np.linspace(0, 4500, 46) * RPM, frame="inertial")
     first = [c.critical_speeds[0] / RPM for c in camps]

@@ -11,8 +11,8 @@ import pytest
 
 import flexmb
 from flexmb import cli
-from flexmb.engine import prepare
-from flexmb.system import ELASTIC_SCALE, make_problem, state_scale
+from flexmb.run.engine import prepare
+from flexmb.model.system import ELASTIC_SCALE, make_problem, state_scale
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -98,7 +98,7 @@ def test_campbell_critical_speeds_and_rotary_inertia():
 def test_free_tube_frequency_and_invariants():
     res = run("free_tube")
     assert res.energy_summary()["balance_error_relative"] < 1e-11
-    from flexmb.engine import prepare
+    from flexmb.run.engine import prepare
     from flexmb.bodies.ffr import first_frequency
     model, _, _ = prepare(flexmb.load(str(REPO / "scenarios" / "free_tube.yaml")))
     assert first_frequency(model.body("tube").dyn.inv) == pytest.approx(1.86e3, rel=0.01)
@@ -223,7 +223,7 @@ def test_shaft_motor_run_up():
     res = run("shaft_motor_runup")
     w = res.joints["spin"].v[:, 0]
     t = res.time
-    from flexmb.engine import prepare
+    from flexmb.run.engine import prepare
     model, _, _ = prepare(flexmb.load(str(REPO / "scenarios" / "shaft_motor_runup.yaml")))
     I = model.body("shaft").dyn.mass_matrix(np.zeros(model.n_f))[3, 3]
     w0, Ts = 4000 * RPM, 0.05
@@ -288,7 +288,7 @@ def test_stepped_rotor_claims():
     """stepped_rotor.yaml's header: first pair 280.1 / 295.4 rad/s at rest, critical speeds 2675 (nearly linear, in
     z), 2821, 7870 and 9160 rpm, the unbalance response on the disks peaking at 2821 rpm at about 4.9 mm; in time,
     the disks' whirl about 0.09 mm at 6000 rpm (exact propagation in the non-rotating frame)."""
-    from flexmb.linear import unbalance_response
+    from flexmb.analysis.modes import unbalance_response
     sc = flexmb.load(str(REPO / "scenarios" / "stepped_rotor.yaml"))
     camp = flexmb.modes(sc, frame="inertial")
     assert camp.frequencies[0, :2] == pytest.approx([280.1, 295.4], abs=0.05)

@@ -11,9 +11,8 @@ import pytest
 
 from flexmb import cli
 from flexmb.bodies import build_body
-from flexmb.quadrature import section_rule
-from flexmb.scenario.spec import (BeamModes, BodyKind, BodySpec, Boundary, Geometry, Material, RotaryInertia,
-                                  Section)
+from flexmb.numerics.quadrature import section_rule
+from flexmb.scenario.spec import BeamModes, BodyKind, BodySpec, Boundary, Geometry, Material, RotaryInertia, Section
 from flexmb.shapes import section_properties
 
 STEEL = Material(2.07e11, 7700.0)
@@ -90,7 +89,7 @@ def test_general_section_bending_stiffness_follows_its_two_moments():
 def test_general_section_is_drawn_as_its_box():
     """The animation draws a general section as the rectangle of its radii of gyration, w = √(12 I_z/A),
     h = √(12 I_y/A) (the stiffness proportions; the area is not A in general)."""
-    from flexmb.surface import body_mesh
+    from flexmb.results.surface import body_mesh
     s = Section("general", area=4e-4, second_moment_y=2e-7, second_moment_z=8e-7)
     m = body_mesh(_body(s))
     ext = m.vertices.max(0) - m.vertices.min(0)

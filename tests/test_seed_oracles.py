@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from builders import (SEED_A, SEED_E, SEED_I, SEED_L, SEED_M, SEED_RHO, Sim, seed_scenario, shaft_body)
-from flexmb.engine import simulate
+from flexmb.run.engine import simulate
 
 RPM = 2 * np.pi / 60
 

@@ -11,10 +11,9 @@ import numpy as np
 import pytest
 
 from flexmb.errors import ModelError
-from flexmb.quadrature import line_rule
+from flexmb.numerics.quadrature import line_rule
 from flexmb.scenario.spec import BeamModes, Boundary, Geometry, Material, RotaryInertia, Section
-from flexmb.shapes import (BeamShapeSet, axial_mode, beta_length, bending_mode,
-                           section_properties)
+from flexmb.shapes import BeamShapeSet, axial_mode, beta_length, bending_mode, section_properties
 
 B = Boundary
 ALL = list(Boundary)

@@ -17,9 +17,9 @@ import flexmb
 from flexmb.bodies import build_body
 from flexmb.errors import ModelError
 from flexmb.scenario.spec import FESolid, Material, Reduction, SolidMesh, SolidRegion
-from flexmb.meshes import box_mesh, cylinder_mesh, node_positions
-from flexmb.shapes.fe_solid import assemble, assemble_reference
-from flexmb.shapes.solid import SolidShapeSet
+from flexmb.numerics.meshes import box_mesh, cylinder_mesh, node_positions
+from flexmb.shapes.solid_elements import assemble, assemble_reference
+from flexmb.shapes.fe_solid import SolidShapeSet
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from builders import check_fails_in_one_line  # noqa: E402
@@ -71,7 +71,7 @@ def _manufactured_error(cells, element, a=1e-3):
     stress σ_xz = 3 μ a x² balances the body force b = (0, 0, −6 μ a x) (σ_xx = λ tr ε = 0); b is linear, so its
     consistent load is exactly M₁ b(nodes) (M₁ the mass matrix at unit density); the boundary nodes take the exact
     displacement."""
-    from flexmb.shapes.fe_solid import field_values
+    from flexmb.shapes.solid_elements import field_values
     mu = E / (2 * (1 + NU))
     m = box_mesh((1.0, 0.5, 0.5), cells)
     K, M, ib = assemble(m, youngs_modulus=E, poisson_ratio=NU, density=1.0, element=element)
@@ -435,8 +435,8 @@ def test_mesh_counts_known_before_the_build_and_the_memory_estimate(tmp_path):
     """The description's element and vertex counts (what the memory estimate uses before anything is built)
     equal the built meshes' for boxes and cylinders; the estimate of the 61 000-DOF shaft's set-up is 1.59 GB,
     against 1.49 GB of peak memory measured for its build (benchmarks/README.md), so within 10 % of it."""
-    from flexmb.budget import memory_estimate
-    from flexmb.meshes import build_mesh
+    from flexmb.run.budget import memory_estimate
+    from flexmb.numerics.meshes import build_mesh
     for name in ("solid_cantilever.yaml", "shaft_base_solid.yaml"):
         sc = flexmb.load(REPO / "scenarios" / name)
         spec = next(b for b in sc.bodies.values() if b.shapes is not None).shapes

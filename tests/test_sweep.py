@@ -16,7 +16,7 @@ import xarray as xr
 
 import flexmb
 from flexmb import cli
-from flexmb.sweeps import make_axis, parse_spec, plan, resumed_count
+from flexmb.analysis.sweep import make_axis, parse_spec, plan, resumed_count
 
 REPO = Path(__file__).resolve().parents[1]
 SHAFT = str(REPO / "scenarios" / "shaft_const_2250.yaml")

@@ -30,10 +30,10 @@ import pytest
 import xarray as xr
 
 import flexmb
-import flexmb.sweeps as sweeps
+import flexmb.analysis.sweep as sweeps
 from flexmb import cli
 from flexmb.errors import ScenarioError
-from flexmb.sweeps import resumed_count
+from flexmb.analysis.sweep import resumed_count
 
 REPO = Path(__file__).resolve().parents[1]
 CODE = str(Path(flexmb.__file__).resolve().parents[1])     # the flexmb under test, for the subprocesses
@@ -169,7 +169,7 @@ def test_the_fingerprint_covers_mesh_files_by_content_and_flexmbs_version(tmp_pa
     mesh file with another bar (the same file name), or another flexmb version, and it is not. (The case's record is made by ``run_case`` itself with the engine replaced by a stub: what is tested
     is the resume decision, which loads the scenario and never runs the engine.)"""
     meshio = pytest.importorskip("meshio")
-    from flexmb.meshes import box_mesh
+    from flexmb.numerics.meshes import box_mesh
     mesh = tmp_path / "bar.msh"
 
     def write_box(length):
@@ -198,7 +198,7 @@ solver: {t_end: 0.01 s, output_step: 1e-3 s}
 
         def summary(self):
             return {"status": "complete"}
-    monkeypatch.setattr("flexmb.engine.simulate", lambda scenario: Done())
+    monkeypatch.setattr("flexmb.run.engine.simulate", lambda scenario: Done())
     case = tmp_path / "s" / "runs" / "case0000"
     o = sweeps.run_case(str(sc), ["solver.t_end=0.02 s"], str(case), keep="none")
     assert o["finished"] is True and o["status"] == 0
@@ -256,7 +256,7 @@ _REAL_RUN_CASE = sweeps.run_case          # taken when this module is imported (
 
 @pytest.fixture
 def dying_workers(monkeypatch):
-    """``flexmb.sweeps.run_case`` replaced by ``_dying_run_case``: the pool sends the function it finds there
+    """``flexmb.analysis.sweep.run_case`` replaced by ``_dying_run_case``: the pool sends the function it finds there
     (pickled by name, so the workers import this module and run it)."""
     monkeypatch.setattr(sweeps, "run_case", _dying_run_case)
 

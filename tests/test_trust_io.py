@@ -40,8 +40,8 @@ import numpy as np
 import pytest
 
 from flexmb import cli
-from flexmb.storage import ResultsError
-from flexmb.results import ForceResult, Results
+from flexmb.results.storage import ResultsError
+from flexmb.results.data import ForceResult, Results
 
 REPO = Path(__file__).resolve().parents[1]
 SHAFT = str(REPO / "scenarios" / "shaft_base.yaml")
@@ -161,7 +161,7 @@ def test_a_hangup_ignored_at_start_stays_ignored(tmp_path):
 def test_a_signal_during_the_moves_is_held_until_the_directory_is_whole(tmp_path, monkeypatch):
     """Ctrl-C between two of the renames that put a finished run in place: the renames finish first (the
     directory then holds the new run, whole, not a mix of two runs), then the interrupt is delivered."""
-    from flexmb import output
+    from flexmb.run import output
     out = tmp_path / "run"
     short_run(out, "--no-plots")
     old = snapshot(out)
@@ -213,10 +213,10 @@ def test_an_unwritable_out_is_refused_before_the_run(tmp_path, monkeypatch, caps
 
 
 def test_out_without_room_is_refused_before_the_run(tmp_path, monkeypatch, capsys):
-    """Less free space than the results' estimate (flexmb.budget's output histories, once, plus 4 MB for the
+    """Less free space than the results' estimate (flexmb.run.budget's output histories, once, plus 4 MB for the
     page and plots): exit 2, one line with both sizes, nothing started."""
-    import flexmb.storage
-    monkeypatch.setattr(flexmb.storage, "free_bytes", lambda path: 100_000)
+    import flexmb.results.storage
+    monkeypatch.setattr(flexmb.results.storage, "free_bytes", lambda path: 100_000)
     started = []
     monkeypatch.setattr(cli, "run_simulation", lambda sc, progress: started.append(1))
     code = cli.main(["run", SHAFT, "--out", str(tmp_path / "run"), "--quiet"])
@@ -268,8 +268,8 @@ def _can_mount_tmpfs() -> bool:
 
 _NO_ROOM_CHECK = r"""
 import sys
-import flexmb.storage
-flexmb.storage.free_bytes = lambda path: None      # skip the room check: let the disk fill for real
+import flexmb.results.storage
+flexmb.results.storage.free_bytes = lambda path: None      # skip the room check: let the disk fill for real
 from flexmb import cli
 sys.exit(cli.main(sys.argv[1:]))
 """
@@ -313,7 +313,7 @@ def test_real_read_only_and_full_file_systems(tmp_path):
 def test_a_run_directory_in_a_read_only_parent_is_written_from_inside(tmp_path, monkeypatch):
     """The run directory exists and can be written, its parent cannot (a mount point, a shared folder): the
     outputs are staged inside the run directory instead of beside it, moved into place, nothing left over."""
-    from flexmb import output
+    from flexmb.run import output
     out = tmp_path / "run"
     short_run(out, "--no-plots", "--no-animation")
     res = Results.load(out / "results.h5")
@@ -341,10 +341,10 @@ def test_results_refuse_names_that_are_not_plain(tmp_path, field, name):
     res = make_results(5)
     n = len(res.time)
     entry = {"bodies": lambda: res.bodies["hub"], "joints": lambda: res.joints["spin"],
-             "points": lambda: __import__("flexmb.results", fromlist=["PointResult"]).PointResult(
+             "points": lambda: __import__("flexmb.results.data", fromlist=["PointResult"]).PointResult(
                  "shaft", np.zeros(3), np.zeros((n, 3)), np.zeros((n, 3))),
              "forces": lambda: ForceResult("force", np.zeros((n, 3)), np.zeros((n, 3))),
-             "constraints": lambda: __import__("flexmb.results", fromlist=["ConstraintResult"]).ConstraintResult(
+             "constraints": lambda: __import__("flexmb.results.data", fromlist=["ConstraintResult"]).ConstraintResult(
                  "revolute", *(np.zeros((n, 3)),) * 4)}[field]()
     getattr(res, field)[name] = entry
     with pytest.raises(ValueError, match="expected a plain name") as info:
@@ -648,7 +648,7 @@ def _damaged(kind: str, good: bytes, tmp_path: Path) -> Path:
             del f["bodies/shaft/q_f"]
             f["bodies/shaft/q_f"] = q[:-3]                # three rows short, its attributes kept
             f["bodies/shaft/q_f"].attrs.update(attrs)
-        from flexmb.results import _seal
+        from flexmb.results.data import _seal
         _seal(path)                                       # sealed as written: as a buggy writer would leave it
     return path
 
@@ -754,7 +754,7 @@ def _assert_identical(a: Results, b: Results, *, where) -> None:
 # ---------------------------------------------------------------------------- the fe_solid cache
 def _solid(monkeypatch, cache: Path):
     from flexmb.scenario.spec import FESolid, Material, SolidMesh, SolidRegion
-    from flexmb.shapes.solid import SolidShapeSet
+    from flexmb.shapes.fe_solid import SolidShapeSet
     monkeypatch.setenv("FLEXMB_CACHE", str(cache))
     E, nu, rho = 2.07e11, 0.3, 7700.0
     spec = FESolid(SolidMesh("box", (0.3, 0.02, 0.02), (4, 1, 1), bounds=((0, -0.01, -0.01), (0.3, 0.01, 0.01))),
@@ -776,7 +776,7 @@ def test_a_damaged_cache_entry_is_rebuilt_and_said(tmp_path, monkeypatch, damage
     leave, its checksum recomputed so that only the shape check can tell), with one flipped bit in its data, or
     empty: not loaded but rebuilt (the same basis bit for bit as the first build), the reason and the file in
     ``build_info['rebuilt']``, and the entry replaced (the next build loads it)."""
-    from flexmb.shapes import solid as solid_mod
+    from flexmb.shapes import fe_solid as solid_mod
     build = _solid(monkeypatch, tmp_path)
     first = build()
     entry = first.cache_file
@@ -870,7 +870,7 @@ _WRITES = re.compile(r"\.savefig\(|\.write_text\(|\.write_bytes\(|\.to_netcdf\(|
 
 
 def test_every_file_the_package_writes_goes_through_atomic_write():
-    """No module of flexmb writes a file but through ``flexmb.storage.atomic_write`` (a temporary name, renamed
+    """No module of flexmb writes a file but through ``flexmb.results.storage.atomic_write`` (a temporary name, renamed
     into place when complete): each line that writes (savefig, write_text, to_netcdf, numpy's save, open for
     writing, an h5py file opened for writing) is inside an ``atomic_write(...)`` call, or is one of the listed
     writes that are not files of a run (the null device; HDF5's in-memory image, which ``Results.save`` hands to
@@ -881,7 +881,7 @@ def test_every_file_the_package_writes_goes_through_atomic_write():
     bad = []
     for path in sorted(root.rglob("*.py")):
         rel = path.relative_to(root).as_posix()
-        if rel == "storage.py":
+        if rel == "results/storage.py":
             continue
         for no, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             if not _WRITES.search(line) or "atomic_write(" in line:
@@ -889,4 +889,4 @@ def test_every_file_the_package_writes_goes_through_atomic_write():
             if any(rel == f and token in line for f, token in allowed):
                 continue
             bad.append(f"flexmb/{rel}:{no}: {line.strip()}")
-    assert not bad, "writes that bypass flexmb.storage.atomic_write:\n" + "\n".join(bad)
+    assert not bad, "writes that bypass flexmb.results.storage.atomic_write:\n" + "\n".join(bad)

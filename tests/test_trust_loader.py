@@ -86,7 +86,7 @@ def test_torque_on_a_body_spins_it_up_as_T_over_I(tmp_path):
     """An undriven revolute joint about x under a body torque of 0.2 N m, I_xx = 0.01 kg m^2: angular
     acceleration T/I = 20 rad/s^2, so v(t) = 20 t and q(t) = 10 t^2 (closed form). The integrator's rtol is
     1e-8 on a polynomial solution: 1e-7 relative bounds it with margin."""
-    from flexmb.engine import simulate
+    from flexmb.run.engine import simulate
     path = write(tmp_path, ROTOR + "forces:\n  push: {type: torque, body: rotor, torque: [0.2 N*m, 0, 0]}\n")
     res = simulate(load_scenario(path))
     t = res.time
@@ -98,7 +98,7 @@ def test_torque_on_a_free_body_spins_it_about_a_principal_axis(tmp_path):
     """A free rigid body with principal moments (0.02, 0.03, 0.04) kg m^2 at rest, under a constant world
     torque T along z (its largest principal axis, so it stays a pure spin): ω = T t / I_zz (closed form,
     Euler's equations with ω parallel to a principal axis). Tolerance as above."""
-    from flexmb.engine import simulate
+    from flexmb.run.engine import simulate
     path = write(tmp_path, """\
         name: t
         bodies:
@@ -119,7 +119,7 @@ def test_joint_unit_without_a_joint_is_reported(tmp_path, monkeypatch):
     """A key in a joint-relative unit on an element that names no joint is an error, not a silent drop
     (a torque has a body meaning, N m; a field without one needs its joint)."""
     from flexmb.elements.torque import Torque
-    from flexmb.schema import Field, FieldKind
+    from flexmb.scenario.schema import Field, FieldKind
     fields = dict(Torque.FIELDS)
     fields["torque"] = Field(FieldKind.SIGNAL, "joint_force_or_torque", required=True, size=0)
     monkeypatch.setattr(Torque, "FIELDS", fields)
@@ -200,7 +200,7 @@ def test_a_model_file_that_is_not_yaml_is_quoted_short(tmp_path):
 
 
 def test_show_value_is_bounded_and_printable():
-    from flexmb.units import SHOW_LIMIT, show_text, show_value
+    from flexmb.scenario.units import SHOW_LIMIT, show_text, show_value
     assert show_value("a\nb\x00c\u200b") == "'a\\nb\\x00c\\u200b'"
     long = show_value("x" * 5000)
     assert long == "'" + "x" * SHOW_LIMIT + "...' (5000 characters)"
@@ -255,7 +255,7 @@ def test_deep_nesting_is_refused(tmp_path):
 
 
 def test_large_file_is_refused_by_its_size(tmp_path):
-    from flexmb.files import YAML_LIMIT
+    from flexmb.scenario.inputs import YAML_LIMIT
     path = tmp_path / "big.yaml"
     path.write_text(ROTOR + "# " + "x" * YAML_LIMIT + "\n")
     msg = one(str(path))
@@ -338,10 +338,10 @@ def test_a_directory_is_refused(tmp_path):
 
 
 def test_mesh_reader_refuses_a_device_itself():
-    """``flexmb.meshes.read_mesh`` (reached without the loader, e.g. from a built ``SolidMesh``) checks
+    """``flexmb.numerics.meshes.read_mesh`` (reached without the loader, e.g. from a built ``SolidMesh``) checks
     the file too: meshio is never handed a device."""
     from flexmb.errors import ModelError
-    from flexmb.meshes import read_mesh
+    from flexmb.numerics.meshes import read_mesh
     with pytest.raises(ModelError, match=r"cannot read the mesh file /dev/zero: expected a mesh file \(a regular "
                                          r"file\), got a character device"):
         read_mesh("/dev/zero")
@@ -418,7 +418,7 @@ def test_allow_negative_accepts_with_a_warning(tmp_path):
 
 
 def test_the_loader_warnings_reach_the_results(tmp_path):
-    from flexmb.engine import simulate
+    from flexmb.run.engine import simulate
     path = write(tmp_path, ROTOR.replace("t_end: 0.5 s", "t_end: 0.1 s") + BUSH.format(
         keys="stiffness: [1 N/m, -1 N/m, 1 N/m], allow_negative: true"))
     res = simulate(load_scenario(path))
@@ -444,7 +444,7 @@ def test_flexmb_check_prints_the_loader_warnings(tmp_path, capsys):
     ("solver.t_end=1e9 s", "solver.t_end", "'1e9 s' (= 1e+09 s)"),
 ])
 def test_magnitudes_outside_the_stated_range(tmp_path, override, key, shown):
-    from flexmb.units import PLAUSIBLE, Kind
+    from flexmb.scenario.units import PLAUSIBLE, Kind
     msg = one(write(tmp_path, ROTOR), [override])
     kind = {"mass": Kind.MASS, "com": Kind.LENGTH, "t_end": Kind.TIME}[key.split(".")[2 if "bodies" in key else 1]]
     lo, hi = PLAUSIBLE[kind]
@@ -459,7 +459,7 @@ def test_a_parsec_in_the_file_names_its_place(tmp_path):
 
 
 def test_time_range_is_documented_and_bounds_t_end(tmp_path):
-    from flexmb.units import PLAUSIBLE, Kind
+    from flexmb.scenario.units import PLAUSIBLE, Kind
     assert PLAUSIBLE[Kind.TIME][1] == 1e7
     msg = one(write(tmp_path, ROTOR.replace("t_end: 0.5 s", "t_end: 1e9 s")))
     assert re.match(r".*s\.yaml:6:\d+: solver\.t_end: expected a time", msg), msg

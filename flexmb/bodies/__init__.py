@@ -24,7 +24,7 @@ def _rigid(spec: BodySpec):
         return RigidBody(FFRInvariants.rigid(ri.mass, ri.com, ri.inertia)), None
     if spec.geometry is None or spec.material is None:
         raise ModelError(f"{spec.source}: bodies.{spec.name}: needs geometry and material, or mass and inertia")
-    from ..quadrature import volume_rule
+    from ..numerics.quadrature import volume_rule
     pts, wts = volume_rule(spec.geometry, max_wavenumber=0.0)
     inv = FFRInvariants.from_quadrature(pts, wts, spec.material.density, np.zeros((len(wts), 3, 0)),
                                         np.zeros((0, 0)))
@@ -58,3 +58,7 @@ def build_body(spec: BodySpec):
 
 
 __all__ = ["BODY_KINDS", "FFRBody", "FFRInvariants", "RigidBody", "build_body"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

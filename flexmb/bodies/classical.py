@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ..quadrature import line_rule
+from ..numerics.quadrature import line_rule
 from ..scenario.spec import RotaryInertia
 from .ffr import FFRInvariants, LinearFormBody, damping_coefficients
 

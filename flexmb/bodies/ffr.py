@@ -56,7 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..rotations import cross, skew  # noqa: F401  (re-exported for the tests)
+from ..numerics.rotations import cross, skew  # noqa: F401  (re-exported for the tests)
 from ..shapes.base import gamma_fields  # noqa: F401  (the fields of Γ; re-exported)
 
 # Levi-Civita pairs: (ω̃)_ij = -eps_ijk ω_k ; skew(e_k) as 3x3 matrices
@@ -466,7 +466,7 @@ class FFRBody(LinearFormBody):
         """``evaluate`` at many states at once: Q (n, n_f), W (n, 6 + n_f) = [v̄, ω̄, q̇_f] and G (n, 3) gravity in
         body axes (or None) -> (M̄* (n, 6 + n_f, 6 + n_f), Q (n, 6 + n_f)). The same terms as ``evaluate``, each
         scalar of it a column here (tests/test_ffr_identities.py compares the two at random states); for the
-        outputs at a run's samples (``flexmb.measure``), not for the time loop."""
+        outputs at a run's samples (``flexmb.run.measure``), not for the time loop."""
         inv, nf, m = self.inv, self.n_f, self.inv.mass
         W = np.asarray(W, float)
         N = len(W)

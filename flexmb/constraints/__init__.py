@@ -7,3 +7,7 @@ from .base import CONSTRAINTS, Closure, Equation  # noqa: F401
 from . import closures  # noqa: F401  (registration)
 
 __all__ = ["CONSTRAINTS", "Closure", "Equation"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

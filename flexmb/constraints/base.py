@@ -64,7 +64,7 @@ class Closure:
         """Build the equations from the points' axes in the initial configuration: a vector fixed in
         point 2 that must stay aligned with one of point 1 is taken where point 1's is at t = 0, so the
         constraint keeps the relative orientation the two points have at the start (except what it
-        leaves free). Once only (``flexmb.prepare.prepare`` binds every constraint of a model): a second call
+        leaves free). Once only (``flexmb.model.prepare.prepare`` binds every constraint of a model): a second call
         raises ``ModelNotPrepared``, as does ``evaluate`` before the first."""
         from ..errors import ModelNotPrepared
         if self.bound:
@@ -86,7 +86,7 @@ class Closure:
         if not self.bound:
             from ..errors import ModelNotPrepared
             raise ModelNotPrepared(f"constraints.{self.name}: used before its model was prepared (its equations "
-                                   "come from the initial configuration: build models with flexmb.prepare.prepare, "
+                                   "come from the initial configuration: build models with flexmb.model.prepare.prepare, "
                                    "not build_model alone)")
         g, G1, G2, zeta = [], [], [], []
         p1, p2 = s1.p.tolist(), s2.p.tolist()

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..rotations import orthonormal_triad
+from ..numerics.rotations import orthonormal_triad
 from .base import ANGLE, CONSTRAINTS, DIR1, FIXED, Closure, Equation
 
 _WORLD = np.eye(3)

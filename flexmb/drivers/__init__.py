@@ -14,3 +14,7 @@ from . import harmonic  # noqa: F401, E402
 from . import spin_up  # noqa: F401, E402
 
 __all__ = ["DRIVERS", "Driver", "make_driver"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

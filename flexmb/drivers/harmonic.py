@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import math
 
-from ..schema import Field, FieldKind
-from ..units import Kind
+from ..scenario.schema import Field, FieldKind
+from ..scenario.units import Kind
 from .base import DRIVERS, TWO_PI, Driver
 
 

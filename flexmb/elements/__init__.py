@@ -16,3 +16,7 @@ from . import torque  # noqa: F401, E402
 from . import motor  # noqa: F401, E402
 
 __all__ = ["FORCES", "ForceElement", "MarkerState"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

@@ -19,7 +19,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..registry import Registry
-from ..schema import Field
+from ..scenario.schema import Field
 
 FORCES: Registry = Registry("force element")
 ZERO3 = np.zeros(3)
@@ -65,10 +65,10 @@ class ForceElement:
         return self.params.get(self.JOINT) if self.JOINT else None
 
     bound: bool = False
-    """Whether ``bind`` has run (``flexmb.prepare.prepare`` binds every element of a model, once)."""
+    """Whether ``bind`` has run (``flexmb.model.prepare.prepare`` binds every element of a model, once)."""
 
     def bind(self, X0: list[MarkerState]) -> None:
-        """Called once, by ``flexmb.prepare.prepare``, with the initial (consistent) point states (e.g. a default
+        """Called once, by ``flexmb.model.prepare.prepare``, with the initial (consistent) point states (e.g. a default
         free length: ``_bind``). A second call raises ``ModelNotPrepared`` (the model is frozen then)."""
         if self.bound:
             from ..errors import ModelNotPrepared
@@ -85,7 +85,7 @@ class ForceElement:
         from ..errors import ModelNotPrepared
         return ModelNotPrepared(f"forces.{self.name} ({self.type_name}): used before its model was prepared "
                                 f"({what} comes from the initial configuration: build models with "
-                                "flexmb.prepare.prepare, not build_model alone)")
+                                "flexmb.model.prepare.prepare, not build_model alone)")
 
     def wrenches(self, t: float, X: list[MarkerState]) -> list[tuple[np.ndarray, np.ndarray]]:
         return [(ZERO3, ZERO3) for _ in X]
@@ -108,7 +108,7 @@ class ForceElement:
         """(A, B), each (n_p, 6, n_p, 6): the change of the wrenches [F; τ] at each point per change of every
         point's position and small rotation [δp; δφ] (A) and of its velocity and angular velocity [δv; δω]
         (B), world axes, rotations applied as A → exp(δφ) A. Central differences of ``wrenches``."""
-        from ..rotations import exp3
+        from ..numerics.rotations import exp3
         n = len(X)
         A = np.zeros((n, 6, n, 6))
         B = np.zeros((n, 6, n, 6))

@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import schema as S
-from ..rotations import cross, jlog3, log3
-from ..units import Kind
+from ..scenario import schema as S
+from ..numerics.rotations import cross, jlog3, log3
+from ..scenario.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 

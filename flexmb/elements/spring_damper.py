@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-from .. import schema as S
-from ..units import Kind
+from ..scenario import schema as S
+from ..scenario.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 

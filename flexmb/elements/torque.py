@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import schema as S
-from ..schema import Field, FieldKind
-from ..units import Kind
+from ..scenario import schema as S
+from ..scenario.schema import Field, FieldKind
+from ..scenario.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 

@@ -1,1 +1,5 @@
 """Reference kinematics: Pinocchio skeleton and closed-form drivers."""
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

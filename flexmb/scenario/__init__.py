@@ -5,3 +5,7 @@ from .load import load_scenario
 from .spec import Scenario, coordinate_names
 
 __all__ = ["load_scenario", "Scenario", "coordinate_names"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

@@ -3,12 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..units import Kind, show_text, show_value
+from .units import Kind, show_text, show_value
 from .check import ABSENT, MAX_COUNT, Checker
-from .spec import (FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary,
-                   Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk,
-                   RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh,
-                   SolidRegion)
+from .spec import FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary, Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk, RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh, SolidRegion
 
 BODY_KEYS = ("model", "kind", "geometry", "material", "shapes", "mass", "com", "inertia",
              "formulation", "damping", "point_masses")
@@ -296,7 +293,7 @@ class BodyChecks(Checker):
         if mesh is None or element is None:
             return None
         from ..errors import ModelError
-        from .. import meshes as fe
+        from ..numerics import meshes as fe
         need, avail = fe.build_bytes(mesh.elements, mesh.vertices, element), fe.available_bytes()
         if need > 0.8 * avail:
             self.err(q + ("mesh",), f"expected a mesh this machine can build: {mesh.elements} {element} tetrahedra "
@@ -395,7 +392,7 @@ class BodyChecks(Checker):
         mark, _ = self.ctx.mark_of(tuple(p))
         base = os.path.dirname(os.path.abspath(mark.file)) if mark is not None and mark.override is None else os.getcwd()
         path = os.path.normpath(os.path.join(base, os.path.expanduser(value)))
-        from ..files import MESH_LIMIT, InputFileError, read_bytes
+        from .inputs import MESH_LIMIT, InputFileError, read_bytes
         try:
             digest = hashlib.sha256(read_bytes(path, "a mesh file", MESH_LIMIT)).hexdigest()
         except InputFileError as exc:
@@ -403,7 +400,7 @@ class BodyChecks(Checker):
             return None
         self.ctx.inputs[path] = digest
         from ..errors import ModelError
-        from ..meshes import build_mesh
+        from ..numerics.meshes import build_mesh
         spec = SolidMesh("file", file=path, digest=digest)
         try:
             mesh = build_mesh(spec)
@@ -418,7 +415,7 @@ class BodyChecks(Checker):
         value = self.listed(p, value, "{at, radius" + (", directions" if directions else "") + "} mappings")
         if not value:
             return None if value is None else ()
-        from ..meshes import nearest_distance, within
+        from ..numerics.meshes import nearest_distance, within
         out = []
         for i, item in enumerate(value):
             keys = ("at", "radius", "directions") if directions else ("at", "radius")

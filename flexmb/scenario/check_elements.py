@@ -1,5 +1,5 @@
 """Validation of what the extension registries declare: driver keys, force elements, constraints,
-body points and recorded points (``outputs.points``), against the ``flexmb.schema`` fields of each
+body points and recorded points (``outputs.points``), against the ``flexmb.scenario.schema`` fields of each
 registered class. Every problem is reported with its file, line and key path; the classes receive SI
 values only.
 """
@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import signals
+from . import signals
 from ..constraints import CONSTRAINTS
 from ..elements import FORCES
-from .. import schema as S
-from ..schema import Field, FieldKind
-from ..units import Kind, expected, label, show_value
+from . import schema as S
+from .schema import Field, FieldKind
+from .units import Kind, expected, label, show_value
 from .check import ABSENT, Checker, unknown_message
 from .spec import BodyKind, BodyPoint, ConstraintSpec, ForceSpec, JointType
 
@@ -66,7 +66,7 @@ class ElementChecks(Checker):
 
     def solid_point(self, p, body, shapes, at, raw):
         """A point of a solid body: one of its interface points, or inside its mesh."""
-        from ..meshes import TetLocator, build_mesh
+        from ..numerics.meshes import TetLocator, build_mesh
         size = shapes.mesh.length
         if any(np.linalg.norm(at - np.asarray(i.at, float)) <= 1e-9 * size for i in shapes.interfaces):
             return at
@@ -289,7 +289,7 @@ class ElementChecks(Checker):
 
     @staticmethod
     def _expected(kind):
-        from ..units import expected
+        from .units import expected
         return expected(kind)
 
     # ------------------------------------------------------------------ constraints

@@ -10,7 +10,7 @@ Stages, each handing plain Python objects to the next:
    directory for a ``--set bodies.<name>.model=...``); a model file may not itself contain
    ``model:`` (one level only);
 3. apply the overrides by dotted key path (values parsed as YAML);
-4. validate everything, converting quantities to SI with ``flexmb.units``, collecting every
+4. validate everything, converting quantities to SI with ``flexmb.scenario.units``, collecting every
    problem; raise one ``ScenarioError`` listing them (``file:line:col: key.path: ...``),
    or return the frozen ``Scenario``.
 """
@@ -24,8 +24,8 @@ from collections.abc import Mapping
 import yaml
 
 from ..errors import ScenarioError
-from ..files import YAML_LIMIT, InputFileError, read_bytes
-from ..units import show_text, show_value
+from .inputs import YAML_LIMIT, InputFileError, read_bytes
+from .units import show_text, show_value
 from .spec import Scenario
 from .validate import TOP_KEYS, Validator
 from .yamlsrc import Mark, YamlSourceError, parse_text

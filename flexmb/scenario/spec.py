@@ -315,7 +315,7 @@ class SolidRegion:
 class FESolid:
     """Solid finite-element shapes: linear or quadratic tetrahedra on ``mesh``, nodes held by ``supports``,
     reduced by ``method`` to ``modes`` coordinates (Craig-Bampton adds six per ``interfaces`` point); see
-    ``flexmb.shapes.solid``."""
+    ``flexmb.shapes.fe_solid``."""
     mesh: SolidMesh
     element: str = "quadratic"
     supports: tuple[SolidRegion, ...] = ()
@@ -455,7 +455,7 @@ class ConstraintSpec:
 @dataclass(frozen=True)
 class ForceSpec:
     """A force element: ``type`` names a registered element (``flexmb.elements.FORCES``); ``params``
-    its keys in SI (body points as ``BodyPoint``, signals as ``flexmb.signals.Signal``)."""
+    its keys in SI (body points as ``BodyPoint``, signals as ``flexmb.scenario.signals.Signal``)."""
     name: str
     type: str
     params: dict
@@ -494,7 +494,7 @@ class SolverSpec:
     method: str = "auto"            # auto | dop853 | generalized_alpha | exact
     step: float | None = None       # (s) fixed step of generalized_alpha (default: output_step)
     rho_inf: float = 0.9            # spectral radius at infinity of generalized_alpha, 0..1
-    max_wall_time: float | None = None  # (s) refuse a run estimated to take longer (None: flexmb.budget.MAX_WALL_S)
+    max_wall_time: float | None = None  # (s) refuse a run estimated to take longer (None: flexmb.run.budget.MAX_WALL_S)
 
 
 @dataclass(frozen=True)

@@ -7,18 +7,9 @@ from .base import Coordinate, CoordinateKind, ShapeSet  # noqa: F401
 
 SHAPES: Registry = Registry("shape set")
 
-from .beam import (  # noqa: E402, F401
-    AxialMode,
-    BeamShapeSet,
-    BendingMode,
-    SectionProperties,
-    axial_mode,
-    beta_length,
-    bending_mode,
-    section_properties,
-)
+from .beam_modes import AxialMode, BeamShapeSet, BendingMode, SectionProperties, axial_mode, beta_length, bending_mode, section_properties
 
-from . import beam_fe, solid  # noqa: E402, F401  (register beam_fe, fe_solid)
+from . import beam_fe, fe_solid as solid  # noqa: E402, F401  (register beam_fe, fe_solid)
 
 
 def shape_set(spec) -> ShapeSet:
@@ -29,3 +20,7 @@ def shape_set(spec) -> ShapeSet:
 __all__ = ["SHAPES", "AxialMode", "BeamShapeSet", "BendingMode", "Coordinate", "CoordinateKind",
            "SectionProperties", "ShapeSet", "axial_mode", "beta_length", "bending_mode",
            "section_properties", "shape_set"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

@@ -3,7 +3,7 @@
 The model. Nodes along the body's x axis (segment ends and equal elements within each segment), six degrees
 of freedom per node in body axes, (u, v, w, θx, θy, θz): displacements and small rotations of the section. In
 each element the axial displacement u and the twist θx are linear; each bending plane (v, θz) and (w, −θy) uses
-the element of ``flexmb.shapes.fe_beam`` (Timoshenko's interdependent interpolation with the shear parameter
+the element of ``flexmb.shapes.beam_elements`` (Timoshenko's interdependent interpolation with the shear parameter
 Φ = 12 E I / (κ G A h²) of that plane, or Φ = 0 for Euler–Bernoulli). A material point at (x, y, z) of the section
 moves as the section does, rigidly:
 
@@ -12,7 +12,7 @@ moves as the section does, rigidly:
 Rigid disks turn with the section at their position: a point r from the section's centre moves by
 (u, v, w) + θ × r. Stiffness: EA, GJ (J the section's torsion constant) and the bending elements; mass: the
 volume integral of ρ ūᵀū with the element shape functions (Gauss–Legendre along each element, exact for the
-polynomial degrees involved, times the section rules of ``flexmb.quadrature``), so it equals the consistent
+polynomial degrees involved, times the section rules of ``flexmb.numerics.quadrature``), so it equals the consistent
 element matrices of Friswell et al. (2010, §5.4) — a test checks this — plus the disks.
 
 Reduction, one family at a time (axial u; torsion θx; bending y: v, θz; bending z: w, θy), which a straight shaft
@@ -40,13 +40,13 @@ import math
 import numpy as np
 
 from ..errors import ModelError
-from ..quadrature import gauss_legendre, section_rule
-from ..rotations import skew
+from ..numerics.quadrature import gauss_legendre, section_rule
+from ..numerics.rotations import skew
 from ..scenario.spec import BeamFE, BeamTheory, Geometry, Material, Reduction
 from . import SHAPES
 from .base import Coordinate, CoordinateKind, ShapeSet, tilt_work
-from .beam import section_properties
-from .fe_beam import interpolation, stiffness as bending_stiffness
+from .beam_modes import section_properties
+from .beam_elements import interpolation, stiffness as bending_stiffness
 
 GAUSS_POINTS = 6
 """Gauss-Legendre points per element: exact to degree 11 (products of two cubics times x² at most)."""

@@ -1,6 +1,6 @@
 """Time integration behind one interface.
 
-``integrate(problem, t_out, method=..., rtol=..., atol=...)`` integrates a ``flexmb.problem.Problem``
+``integrate(problem, t_out, method=..., rtol=..., atol=...)`` integrates a ``flexmb.model.problem.Problem``
 and returns the state at the output times ``t_out`` (from dense output, not by shortening steps), the
 number of accepted steps and of right-hand-side evaluations, and a status. A problem with constraints
 brings a projection: after every accepted step the state is put back on the constraint manifold (and
@@ -22,13 +22,13 @@ from .base import IntegrationResult, record_drift
 def default_atol(rtol: float, scale):
     """Absolute tolerance when the scenario gives none: rtol times each component's scale (the
     problem's ``scale``: the size at which that component's error is resolved, see
-    ``flexmb.system.state_scale``)."""
+    ``flexmb.model.system.state_scale``)."""
     return rtol * np.asarray(scale, float)
 
 
 def as_problem(rhs, y0):
     """A plain (rhs, y0) as a ``Problem`` (unit scales scaled by 1e-6; no structure)."""
-    from ..problem import Problem
+    from ..model.problem import Problem
     y0 = np.asarray(y0, float)
     return Problem(rhs, y0, len(y0) // 2, np.full(len(y0), 1e-6))
 

@@ -7,3 +7,7 @@ from .animation import write_animation
 from .plots import plot_results
 
 __all__ = ["plot_results", "write_animation"]
+
+from .._lazy import submodule_getattr  # noqa: E402
+
+__getattr__ = submodule_getattr(__name__, __path__)

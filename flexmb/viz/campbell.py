@@ -11,8 +11,8 @@ _MARK = {"forward": "^", "backward": "v", "": "o"}
 
 
 def _save(fig, path) -> Path:
-    """``fig`` as the PNG ``path``, written all or nothing (``flexmb.storage.atomic_write``)."""
-    from ..storage import atomic_write
+    """``fig`` as the PNG ``path``, written all or nothing (``flexmb.results.storage.atomic_write``)."""
+    from ..results.storage import atomic_write
     return atomic_write(Path(path), lambda f: fig.savefig(f, format="png"))
 
 
@@ -92,7 +92,7 @@ def plot_fan(camps, path, *, title: str = "") -> Path:
 def plot_campbell(camps, path, *, title: str = "") -> Path:
     """Whirl frequency (Hz, rad/s on the right) against speed (rpm) for one or more ``Campbell``s,
     with the 1x line and the critical speeds (the 1x line crossing a branch the unbalance excites) marked, each
-    with the damping ratio ζ of its mode there, those too damped to matter (``flexmb.linear.TOO_DAMPED``) in grey;
+    with the damping ratio ζ of its mode there, those too damped to matter (``flexmb.analysis.modes.TOO_DAMPED``) in grey;
     a fan plot (``plot_fan``) for bodies spun about a transverse axis."""
     if all(c.transverse for c in camps):
         return plot_fan(camps, path, title=title)
@@ -176,7 +176,7 @@ def plot_relative_difference(camps, reference, path, *, title: str = "", n_branc
 
 
 def plot_bode(resp, path, *, title: str = "") -> Path:
-    """Unbalance response (``flexmb.linear.UnbalanceResponse``) against speed: amplitude (µm, log scale) and
+    """Unbalance response (``flexmb.analysis.modes.UnbalanceResponse``) against speed: amplitude (µm, log scale) and
     phase (deg) of each point's lateral displacement in the world, y solid and z dashed."""
     from matplotlib.figure import Figure
     fig = Figure(figsize=(9, 6.5), dpi=150)

@@ -7,8 +7,8 @@ import uuid
 
 import numpy as np
 
-from ..rotations import matrices_to_quats
-from ..surface import SurfaceMesh
+from ..numerics.rotations import matrices_to_quats
+from ..results.surface import SurfaceMesh
 
 ROOT = "/meshcat/flexmb"
 POINT_COLOUR = (0.15, 0.45, 0.85)

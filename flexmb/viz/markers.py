@@ -12,9 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..surface import box_mesh, coil_mesh, cone_mesh, merged, sphere_mesh, transformed, tube_mesh
-from .commands import (AXIS_COLOUR, CONSTRAINT_COLOUR, FORCE_COLOUR, MARKER_COLOUR, POINT_COLOUR, ROOT,
-                       SPRING_COLOUR, anchor_positions, mesh_object, node_track, rotation_taking)
+from ..results.surface import box_mesh, coil_mesh, cone_mesh, merged, sphere_mesh, transformed, tube_mesh
+from .commands import AXIS_COLOUR, CONSTRAINT_COLOUR, FORCE_COLOUR, MARKER_COLOUR, POINT_COLOUR, ROOT, SPRING_COLOUR, anchor_positions, mesh_object, node_track, rotation_taking
 
 
 def _align_z(Rm: np.ndarray, up_in_frame: np.ndarray) -> np.ndarray:

@@ -1,7 +1,7 @@
 """Deformed positions of the bodies' surfaces, r = R + A (ū0 + S q_f), from a run's results.
 
 The surfaces and the body's own shape functions at their vertices come with the results
-(``flexmb.results.Drawing``, built by ``flexmb.surface``): the displacement of every vertex per unit
+(``flexmb.results.data.Drawing``, built by ``flexmb.results.surface``): the displacement of every vertex per unit
 elastic coordinate is the body's shape matrix at that point, so the section tilts with the slope when
 the shape set tilts it (``rotary_inertia: linear``).
 """
@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..surface import (SurfaceMesh, box_mesh, cone_mesh, merged, transformed,  # noqa: F401
-                       tube_mesh)
+from ..results.surface import SurfaceMesh, box_mesh, cone_mesh, merged, transformed, tube_mesh
 
 
 def drawing_mesh(drawing) -> SurfaceMesh:

@@ -48,8 +48,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..playback import KEYFRAMES_PER_SECOND, MAX_FRAMES, MAX_MORPH_TARGETS, SCREEN_FREQUENCY, nice_ceil  # noqa: F401
-from ..surface import SurfaceMesh
+from .playback import KEYFRAMES_PER_SECOND, MAX_FRAMES, MAX_MORPH_TARGETS, SCREEN_FREQUENCY, nice_ceil  # noqa: F401
+from ..results.surface import SurfaceMesh
 from .commands import ROOT, animation_command, anchor_positions, matrix_list, mesh_object, node_track
 from .markers import element_markers, frame_markers
 from .mesh import drawing_mesh

@@ -99,7 +99,7 @@ def _serve() -> int:
     import matplotlib.backends.backend_agg  # noqa: F401  (the imports are the head start)
     import matplotlib.figure  # noqa: F401
 
-    from ..results import Results
+    from ..results.data import Results
     from .plots import plot_results
     for line in sys.stdin:
         try:

@@ -2,7 +2,7 @@ r"""Independent reference model: a planar flexible arm with a rigid link pinned 
 
 Written for the test suite only. It does not use flexmb's FFR invariants, its system or dynamics
 code, or Pinocchio. The only flexmb code it calls is the analytic clamped-free beam modes
-(``flexmb.shapes.beam.bending_mode`` / ``axial_mode``), which are treated as given data. Everything
+(``flexmb.shapes.beam_modes.bending_mode`` / ``axial_mode``), which are treated as given data. Everything
 else (quadrature, kinematics, mass matrix, velocity terms, stiffness, integration) is written here
 with numpy/scipy, by d'Alembert's principle over a cloud of mass particles.
 
@@ -97,7 +97,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from flexmb.shapes.beam import axial_mode, bending_mode
+from flexmb.shapes.beam_modes import axial_mode, bending_mode
 
 __all__ = ["ArmLinkParams", "PlanarArmLinkModel", "section_rule", "energy", "simulate_reference"]
 
