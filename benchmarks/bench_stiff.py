@@ -21,7 +21,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 from builders import seed_scenario, shaft_body  # noqa: E402
 
 from flexmb.run.engine import simulate  # noqa: E402
-from flexmb.scenario.spec import SolverSpec  # noqa: E402
+from flexmb.description.spec import SolverSpec  # noqa: E402
 
 
 def main():

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexmb.scenario.spec import BeamModes, BodyInitial, BodyKind, BodySpec, Boundary, DriverSpec, FreeJointInitial, Geometry, JointSpec, JointType, Material, RotaryInertia, Scenario, Section, SolverSpec
+from flexmb.description.spec import BeamModes, BodyInitial, BodyKind, BodySpec, Boundary, DriverSpec, FreeJointInitial, Geometry, JointSpec, JointType, Material, RotaryInertia, Scenario, Section, SolverSpec
 
 # The seed paper's shaft (section 8.2): d = 0.020 m, l = 1 m, E = 2.07e11 Pa, rho = 7700 kg/m^3.
 SEED_D, SEED_L, SEED_E, SEED_RHO = 0.020, 1.0, 2.07e11, 7700.0

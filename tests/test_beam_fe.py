@@ -13,7 +13,7 @@ import pytest
 import flexmb
 from flexmb import cli
 from flexmb.bodies import build_body
-from flexmb.scenario.spec import BeamFE, BeamSegment, BeamTheory, BodyKind, BodySpec, Material, NodeSupport, Reduction, RigidDisk, Section
+from flexmb.description.spec import BeamFE, BeamSegment, BeamTheory, BodyKind, BodySpec, Material, NodeSupport, Reduction, RigidDisk, Section
 from flexmb.shapes import beam_elements as fe_beam
 from flexmb.shapes.beam_fe import BeamFEShapeSet, shear_coefficient
 

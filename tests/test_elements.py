@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import flexmb
-from flexmb.scenario import signals
+from flexmb.description import signals
 from flexmb.elements import FORCES, MarkerState
 from flexmb.numerics.rotations import exp3
 

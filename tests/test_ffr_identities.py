@@ -231,7 +231,7 @@ def test_second_order_linear_form_equals_flexible_rows():
 # ---------------------------------------------------------------------------- many states at once
 def _damped(body):
     """The same invariants with material and external damping (β and γ both non-zero)."""
-    from flexmb.scenario.spec import Damping
+    from flexmb.description.spec import Damping
     return FFRBody(body.inv, Damping(external_ratio=0.02, internal_ratio=0.01))
 
 
@@ -265,7 +265,7 @@ def test_damping_power_batch_equals_the_forces_power():
     """The damping forces' power of many states at once equals, per state, w·(Q_all − Q_conservative) + q̇ᵀ k q
     from the single-state ``evaluate`` (1e-13 of the largest term), and is <= 0 for material damping alone (the
     external damping also does work on the spin; only its sign-free value is checked there)."""
-    from flexmb.scenario.spec import Damping
+    from flexmb.description.spec import Damping
     base = random_body()[0]
     rng = np.random.default_rng(9)
     Q = rng.normal(size=(30, base.n_f)) * 0.05

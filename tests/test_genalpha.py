@@ -8,7 +8,7 @@ import pytest
 from builders import SEED_A, SEED_E, SEED_I, SEED_L, SEED_RHO, free_scenario, seed_scenario, shaft_body
 from flexmb.run.engine import simulate
 from flexmb.errors import ModelError
-from flexmb.scenario.spec import BodyInitial, SolverSpec
+from flexmb.description.spec import BodyInitial, SolverSpec
 
 RPM = 2 * np.pi / 60
 W_N = (np.pi / SEED_L) ** 2 * np.sqrt(SEED_E * SEED_I / (SEED_RHO * SEED_A))

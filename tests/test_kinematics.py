@@ -7,7 +7,7 @@ from scipy.integrate import quad
 
 from flexmb.drivers import make_driver
 from flexmb.kinematics.pinmodel import Skeleton
-from flexmb.scenario.spec import DriverSpec, JointSpec, JointType
+from flexmb.description.spec import DriverSpec, JointSpec, JointType
 
 DRIVERS = [
     ("speed", {"speed": 235.6, "initial": 0.3}),

@@ -6,7 +6,7 @@ from scipy.integrate import solve_ivp
 
 from builders import SEED_E, SEED_RHO, Sim, free_scenario, shaft_body
 from flexmb.run.engine import simulate
-from flexmb.scenario.spec import BodyKind, BodySpec, Geometry, JointSpec, JointType, Material, RigidInertia, Scenario, ScalarJointInitial, Section, SolverSpec
+from flexmb.description.spec import BodyKind, BodySpec, Geometry, JointSpec, JointType, Material, RigidInertia, Scenario, ScalarJointInitial, Section, SolverSpec
 
 
 def tube(**kw):

@@ -12,7 +12,7 @@ from builders import SEED_A, SEED_E, SEED_I, SEED_L, SEED_RHO, Sim, seed_scenari
 from flexmb.run.engine import simulate
 from flexmb.errors import ModelError
 from flexmb.analysis.modes import Linearizer, modes
-from flexmb.scenario.spec import BodyInitial, Damping, Formulation, PointMass, SolverSpec
+from flexmb.description.spec import BodyInitial, Damping, Formulation, PointMass, SolverSpec
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -206,7 +206,7 @@ def test_modes_refuses_free_joints_and_asymmetric_inertial_frame():
 def test_off_axis_section_forcing():
     """A circular section whose centroid is at (e, 0) off the x axis: ∫ρ y S_2ᵀ dV = ρA e ∫φ_k dx, so the
     right side of eq. (31) is ω² ρA e ∫φ_k on y.k and −α ρA e ∫φ_k on z.k (eqs. 24, 30)."""
-    from flexmb.scenario.spec import Section
+    from flexmb.description.spec import Section
     e = 0.003
     body = shaft_body(axial=0, bending=3)
     body = replace(body, geometry=replace(body.geometry, section=Section("circle", 0.02, 0.0, (e, 0.0))))

@@ -12,7 +12,7 @@ import pytest
 
 from flexmb.errors import ModelError
 from flexmb.numerics.quadrature import OMEGA_SEGMENT, POINTS_PER_SEGMENT, line_rule, section_rule, volume_rule
-from flexmb.scenario.spec import Geometry, Section
+from flexmb.description.spec import Geometry, Section
 
 CIRCLE = Section("circle", 0.04)
 ANNULUS = Section("annulus", 0.05, 0.03)

@@ -15,8 +15,8 @@ import yaml
 
 from flexmb.errors import ScenarioError
 from flexmb.scenario import coordinate_names, load_scenario
-from flexmb.scenario.spec import BodyKind, FreeJointInitial, JointType, ScalarJointInitial
-from flexmb.scenario.units import Kind, to_si, vector_to_si
+from flexmb.description.spec import BodyKind, FreeJointInitial, JointType, ScalarJointInitial
+from flexmb.description.units import Kind, to_si, vector_to_si
 
 DATA = Path(__file__).parent / "data" / "scenario"
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -121,7 +121,7 @@ def test_common_units_without_pint_equal_pint():
     products, quotients and powers of them, in every kind, give the same SI value (4e-16 relative: pint
     composes some factors, e.g. the foot as 12 inches, with one rounding more or less) or are refused by both.
     Strings the table does not read go to pint (checked: the same function answers)."""
-    from flexmb.scenario import units
+    from flexmb.description import units
     seen = 0
     for text in [*units._UNITS, *_COMPOUND]:
         for kind in Kind:
@@ -154,7 +154,7 @@ def test_check_imports_no_pint():
     import subprocess
     code = ("import sys; from flexmb.scenario import load_scenario; load_scenario(sys.argv[1], []); "
             "print('pint' in sys.modules, 'scipy' in sys.modules, 'pinocchio' in sys.modules); "
-            "from flexmb.scenario.units import to_si; print(to_si('3 yard', 'length'), 'pint' in sys.modules)")
+            "from flexmb.description.units import to_si; print(to_si('3 yard', 'length'), 'pint' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code, str(SCENARIOS / "shaft_base.yaml")], capture_output=True,
                          text=True, check=True).stdout.split()
     assert out[:3] == ["False", "False", "False"], out

@@ -12,7 +12,7 @@ import pytest
 from flexmb import cli
 from flexmb.bodies import build_body
 from flexmb.numerics.quadrature import section_rule
-from flexmb.scenario.spec import BeamModes, BodyKind, BodySpec, Boundary, Geometry, Material, RotaryInertia, Section
+from flexmb.description.spec import BeamModes, BodyKind, BodySpec, Boundary, Geometry, Material, RotaryInertia, Section
 from flexmb.shapes import section_properties
 
 STEEL = Material(2.07e11, 7700.0)

@@ -12,7 +12,7 @@ import pytest
 
 from flexmb.errors import ModelError
 from flexmb.numerics.quadrature import line_rule
-from flexmb.scenario.spec import BeamModes, Boundary, Geometry, Material, RotaryInertia, Section
+from flexmb.description.spec import BeamModes, Boundary, Geometry, Material, RotaryInertia, Section
 from flexmb.shapes import BeamShapeSet, axial_mode, beta_length, bending_mode, section_properties
 
 B = Boundary

@@ -16,7 +16,7 @@ import scipy.sparse.linalg as sla
 import flexmb
 from flexmb.bodies import build_body
 from flexmb.errors import ModelError
-from flexmb.scenario.spec import FESolid, Material, Reduction, SolidMesh, SolidRegion
+from flexmb.description.spec import FESolid, Material, Reduction, SolidMesh, SolidRegion
 from flexmb.numerics.meshes import box_mesh, cylinder_mesh, node_positions
 from flexmb.shapes.solid_elements import assemble, assemble_reference
 from flexmb.shapes.fe_solid import SolidShapeSet

@@ -313,7 +313,7 @@ def test_free_stiffened_beam_conserves_energy_and_momentum(rotary):
     proper Lagrangian and the reference equations carry the stiffening's reactions (the choice of terms
     kept); tolerances 1e-9 relative (rtol 1e-11)."""
     from builders import Sim, free_scenario
-    from flexmb.scenario.spec import BeamModes, BodyKind, BodySpec, Boundary, Geometry, Material, RotaryInertia, Section
+    from flexmb.description.spec import BeamModes, BodyKind, BodySpec, Boundary, Geometry, Material, RotaryInertia, Section
     body = BodySpec(name="beam", kind=BodyKind.FLEXIBLE,
                     geometry=Geometry(2.0, Section("general", area=4e-4, second_moment_y=2e-7, second_moment_z=2e-7)),
                     material=Material(7e10, 3000.0),

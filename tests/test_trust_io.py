@@ -40,7 +40,7 @@ import numpy as np
 import pytest
 
 from flexmb import cli
-from flexmb.results.storage import ResultsError
+from flexmb.files.storage import ResultsError
 from flexmb.results.data import ForceResult, Results
 
 REPO = Path(__file__).resolve().parents[1]
@@ -215,8 +215,8 @@ def test_an_unwritable_out_is_refused_before_the_run(tmp_path, monkeypatch, caps
 def test_out_without_room_is_refused_before_the_run(tmp_path, monkeypatch, capsys):
     """Less free space than the results' estimate (flexmb.run.budget's output histories, once, plus 4 MB for the
     page and plots): exit 2, one line with both sizes, nothing started."""
-    import flexmb.results.storage
-    monkeypatch.setattr(flexmb.results.storage, "free_bytes", lambda path: 100_000)
+    import flexmb.files.storage
+    monkeypatch.setattr(flexmb.files.storage, "free_bytes", lambda path: 100_000)
     started = []
     monkeypatch.setattr(cli, "run_simulation", lambda sc, progress: started.append(1))
     code = cli.main(["run", SHAFT, "--out", str(tmp_path / "run"), "--quiet"])
@@ -268,8 +268,8 @@ def _can_mount_tmpfs() -> bool:
 
 _NO_ROOM_CHECK = r"""
 import sys
-import flexmb.results.storage
-flexmb.results.storage.free_bytes = lambda path: None      # skip the room check: let the disk fill for real
+import flexmb.files.storage
+flexmb.files.storage.free_bytes = lambda path: None      # skip the room check: let the disk fill for real
 from flexmb import cli
 sys.exit(cli.main(sys.argv[1:]))
 """
@@ -753,7 +753,7 @@ def _assert_identical(a: Results, b: Results, *, where) -> None:
 
 # ---------------------------------------------------------------------------- the fe_solid cache
 def _solid(monkeypatch, cache: Path):
-    from flexmb.scenario.spec import FESolid, Material, SolidMesh, SolidRegion
+    from flexmb.description.spec import FESolid, Material, SolidMesh, SolidRegion
     from flexmb.shapes.fe_solid import SolidShapeSet
     monkeypatch.setenv("FLEXMB_CACHE", str(cache))
     E, nu, rho = 2.07e11, 0.3, 7700.0
@@ -870,7 +870,7 @@ _WRITES = re.compile(r"\.savefig\(|\.write_text\(|\.write_bytes\(|\.to_netcdf\(|
 
 
 def test_every_file_the_package_writes_goes_through_atomic_write():
-    """No module of flexmb writes a file but through ``flexmb.results.storage.atomic_write`` (a temporary name, renamed
+    """No module of flexmb writes a file but through ``flexmb.files.storage.atomic_write`` (a temporary name, renamed
     into place when complete): each line that writes (savefig, write_text, to_netcdf, numpy's save, open for
     writing, an h5py file opened for writing) is inside an ``atomic_write(...)`` call, or is one of the listed
     writes that are not files of a run (the null device; HDF5's in-memory image, which ``Results.save`` hands to
@@ -881,7 +881,7 @@ def test_every_file_the_package_writes_goes_through_atomic_write():
     bad = []
     for path in sorted(root.rglob("*.py")):
         rel = path.relative_to(root).as_posix()
-        if rel == "results/storage.py":
+        if rel == "files/storage.py":
             continue
         for no, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             if not _WRITES.search(line) or "atomic_write(" in line:
@@ -889,4 +889,4 @@ def test_every_file_the_package_writes_goes_through_atomic_write():
             if any(rel == f and token in line for f, token in allowed):
                 continue
             bad.append(f"flexmb/{rel}:{no}: {line.strip()}")
-    assert not bad, "writes that bypass flexmb.results.storage.atomic_write:\n" + "\n".join(bad)
+    assert not bad, "writes that bypass flexmb.files.storage.atomic_write:\n" + "\n".join(bad)

@@ -119,7 +119,7 @@ def test_joint_unit_without_a_joint_is_reported(tmp_path, monkeypatch):
     """A key in a joint-relative unit on an element that names no joint is an error, not a silent drop
     (a torque has a body meaning, N m; a field without one needs its joint)."""
     from flexmb.elements.torque import Torque
-    from flexmb.scenario.schema import Field, FieldKind
+    from flexmb.description.schema import Field, FieldKind
     fields = dict(Torque.FIELDS)
     fields["torque"] = Field(FieldKind.SIGNAL, "joint_force_or_torque", required=True, size=0)
     monkeypatch.setattr(Torque, "FIELDS", fields)
@@ -200,7 +200,7 @@ def test_a_model_file_that_is_not_yaml_is_quoted_short(tmp_path):
 
 
 def test_show_value_is_bounded_and_printable():
-    from flexmb.scenario.units import SHOW_LIMIT, show_text, show_value
+    from flexmb.description.units import SHOW_LIMIT, show_text, show_value
     assert show_value("a\nb\x00c\u200b") == "'a\\nb\\x00c\\u200b'"
     long = show_value("x" * 5000)
     assert long == "'" + "x" * SHOW_LIMIT + "...' (5000 characters)"
@@ -255,7 +255,7 @@ def test_deep_nesting_is_refused(tmp_path):
 
 
 def test_large_file_is_refused_by_its_size(tmp_path):
-    from flexmb.scenario.inputs import YAML_LIMIT
+    from flexmb.files.inputs import YAML_LIMIT
     path = tmp_path / "big.yaml"
     path.write_text(ROTOR + "# " + "x" * YAML_LIMIT + "\n")
     msg = one(str(path))
@@ -444,7 +444,7 @@ def test_flexmb_check_prints_the_loader_warnings(tmp_path, capsys):
     ("solver.t_end=1e9 s", "solver.t_end", "'1e9 s' (= 1e+09 s)"),
 ])
 def test_magnitudes_outside_the_stated_range(tmp_path, override, key, shown):
-    from flexmb.scenario.units import PLAUSIBLE, Kind
+    from flexmb.description.units import PLAUSIBLE, Kind
     msg = one(write(tmp_path, ROTOR), [override])
     kind = {"mass": Kind.MASS, "com": Kind.LENGTH, "t_end": Kind.TIME}[key.split(".")[2 if "bodies" in key else 1]]
     lo, hi = PLAUSIBLE[kind]
@@ -459,7 +459,7 @@ def test_a_parsec_in_the_file_names_its_place(tmp_path):
 
 
 def test_time_range_is_documented_and_bounds_t_end(tmp_path):
-    from flexmb.scenario.units import PLAUSIBLE, Kind
+    from flexmb.description.units import PLAUSIBLE, Kind
     assert PLAUSIBLE[Kind.TIME][1] == 1e7
     msg = one(write(tmp_path, ROTOR.replace("t_end: 0.5 s", "t_end: 1e9 s")))
     assert re.match(r".*s\.yaml:6:\d+: solver\.t_end: expected a time", msg), msg

@@ -166,7 +166,7 @@ def test_automatic_factors():
 def test_an_offset_section_is_drawn_where_its_material_is(section):
     """The drawn surface is the volume the invariants integrate over: a section offset by (y, z) from
     the body's axis is centred there (and its outline stays within the body's volume)."""
-    from flexmb.scenario.spec import BodyKind, BodySpec, Geometry, Section
+    from flexmb.description.spec import BodyKind, BodySpec, Geometry, Section
     from flexmb.results.surface import body_mesh
     off = (0.03, -0.01)
     geo = Geometry(1.0, Section(offset=off, **section))

@@ -33,7 +33,7 @@ from ..drivers.base import TWO_PI
 from ..model.dynamics import make_data
 from ..errors import ModelError
 from ..model.prepare import prepare
-from ..scenario.spec import FRAMES, JointType, Scenario
+from ..description.spec import FRAMES, JointType, Scenario
 
 
 
@@ -767,7 +767,7 @@ def _speeds(spec) -> np.ndarray:
     """Speeds (rad/s, 1-D) from what ``modes`` and ``unbalance_response`` take: numbers (rad/s, an array or a list),
     or a spec string ('0:25000:51 rpm', '0, 2250 rpm') or a list of quantities ([0, '2250 rpm']); bad specs are
     ``ModelError`` in one line."""
-    from ..scenario.units import speeds_to_si
+    from ..description.units import speeds_to_si
     if isinstance(spec, (str, list, tuple)) and not (isinstance(spec, (list, tuple))
                                                       and all(isinstance(x, (int, float)) for x in spec)):
         try:

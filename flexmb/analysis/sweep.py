@@ -72,7 +72,7 @@ class Axis:
 
 def _si(item: str) -> tuple[object, str]:
     """(SI value, unit) of one item: a bare number, a number with a unit (pint's base units), or text."""
-    from ..scenario.units import ureg
+    from ..description.units import ureg
     if _NUMBER.match(item):
         return float(item), ""
     try:
@@ -225,7 +225,7 @@ def override_pairs(overrides) -> tuple[tuple[str, object], ...]:
     ScenarioError
         One line per item that is not ``KEY=VALUE``, or a value of another type.
     """
-    from ..scenario.units import show_value
+    from ..description.units import show_value
     if overrides is None:
         return ()
     if isinstance(overrides, Mapping):
@@ -961,15 +961,15 @@ def dataset(axes: list[Axis], cases: list[Case], outcomes: list[dict], *, zip_ax
 
 
 def write_dataset(ds, path: Path) -> Path:
-    """Write all or nothing (``flexmb.results.storage.atomic_write``: a temporary file renamed into place)."""
-    from ..results.storage import atomic_write
+    """Write all or nothing (``flexmb.files.storage.atomic_write``: a temporary file renamed into place)."""
+    from ..files.storage import atomic_write
     return atomic_write(Path(path), lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf", invalid_netcdf=True),
                         mode="path")
 
 
 def _save_figure(fig, path) -> Path:
     """``fig`` as the PNG ``path``, written all or nothing."""
-    from ..results.storage import atomic_write
+    from ..files.storage import atomic_write
     return atomic_write(Path(path), lambda f: fig.savefig(f, format="png"))
 
 
@@ -1026,7 +1026,7 @@ def _base(scenario, overrides):
     must be what its file gives with these overrides (a sweep loads every case from the file): one loaded
     with other overrides, or from a file that changed since, is refused, not silently replaced."""
     from ..scenario import load_scenario
-    from ..scenario.units import show_value
+    from ..description.units import show_value
     is_path = isinstance(scenario, (str, os.PathLike))
     source = scenario if is_path else getattr(scenario, "source", None)
     if not source:

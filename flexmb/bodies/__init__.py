@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..registry import Registry
-from ..scenario.spec import BodyKind, BodySpec, Formulation
+from ..description.spec import BodyKind, BodySpec, Formulation
 from .ffr import FFRBody, FFRInvariants, RigidBody
 
 BODY_KINDS: Registry = Registry("body kind")

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..numerics.quadrature import line_rule
-from ..scenario.spec import RotaryInertia
+from ..description.spec import RotaryInertia
 from .ffr import FFRInvariants, LinearFormBody, damping_coefficients
 
 

@@ -1,7 +1,7 @@
 """The ``flexmb`` command line: ``run``, ``check``, ``view``, ``modes``.
 
 Exit codes: 0 success; 2 bad input (``ScenarioError``/``ModelError`` or a usage error), one line
-per problem, and files flexmb cannot use (``flexmb.results.storage.FileError``: an ``--out`` it cannot write or
+per problem, and files flexmb cannot use (``flexmb.files.storage.FileError``: an ``--out`` it cannot write or
 without room for the results, checked before the run; a write that failed after it, the results then
 kept in a rescue folder that is named; a results file that cannot be read); 3 the simulation failed
 (partial results kept in ``results.partial.h5``); 1 anything else; 130 interrupted: Ctrl-C (SIGINT),
@@ -26,7 +26,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import ModelError, ScenarioError, SimulationFailed
-from ..results.storage import FileError, WriteFailed
+from ..files.storage import FileError, WriteFailed
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_SIMULATION, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 OUTPUT_MARGIN_BYTES = 4 << 20
@@ -325,7 +325,7 @@ def _check_out_dir(sc, out_dir) -> None:
     """Before the run spends its time: ``FileError`` (exit 2) if the run directory cannot be written (a write
     probe) or its file system has clearly less room than the results need (the output histories once, from
     ``flexmb.run.budget.memory_estimate``, plus ``OUTPUT_MARGIN_BYTES``)."""
-    from ..results.storage import check_writable
+    from ..files.storage import check_writable
     check_writable(out_dir, what="the results")            # the write probe
     budget = importlib.import_module("flexmb.run.budget")
     try:
@@ -422,7 +422,7 @@ def _rescued(results, out_dir, exc: WriteFailed, *, partial: bool = False) -> in
     kept = rescue(results, partial=partial)
     where = (f"the results are kept in {kept['results']} and {kept['summary']}" if kept is not None else
              "no other folder could take the results either (tried "
-             + ", ".join(str(p) for p in importlib.import_module("flexmb.results.storage").rescue_folders()) + ")")
+             + ", ".join(str(p) for p in importlib.import_module("flexmb.files.storage").rescue_folders()) + ")")
     _err(f"flexmb: {_one_line(str(exc))}; nothing of this run was left in {out_dir} (an earlier run there is "
          f"as it was); {where}")
     return EXIT_INPUT

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..results.storage import atomic_write
+from ..files.storage import atomic_write
 
 TWO_PI = 2.0 * np.pi
 
@@ -50,7 +50,7 @@ def run(args, load_scenario) -> int:
     """Run the verb; errors propagate to the CLI's exit-code mapping."""
     from ..errors import ModelError, ScenarioError
     from ..analysis.modes import modes
-    from ..scenario.units import speeds_to_si
+    from ..description.units import speeds_to_si
     sc = load_scenario(args.scenario, list(args.overrides))
     if args.speeds is not None:
         try:

@@ -5,7 +5,7 @@ import math
 from typing import ClassVar
 
 from ..registry import Registry
-from ..scenario.schema import Field
+from ..description.schema import Field
 
 DRIVERS: Registry = Registry("driver")
 TWO_PI = 2.0 * math.pi

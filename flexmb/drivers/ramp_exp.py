@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from ..scenario.schema import Field, FieldKind
-from ..scenario.units import Kind
+from ..description.schema import Field, FieldKind
+from ..description.units import Kind
 from .base import DRIVERS, Driver
 
 

@@ -1,7 +1,7 @@
 """``speed``: constant rate, q = initial + speed t, v = speed, a = 0."""
 from __future__ import annotations
 
-from ..scenario.schema import Field, FieldKind
+from ..description.schema import Field, FieldKind
 from .base import DRIVERS, Driver
 
 

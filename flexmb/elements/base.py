@@ -1,6 +1,6 @@
 """The force-element interface.
 
-An element is built from its validated keys (SI values, ``flexmb.scenario.spec.ForceSpec.params``).
+An element is built from its validated keys (SI values, ``flexmb.description.spec.ForceSpec.params``).
 At each evaluation it receives the states of its body points (``MarkerState``: world position, axes,
 velocity and angular velocity) and, for joint elements, the joint's coordinate and rate, and returns
 
@@ -19,7 +19,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..registry import Registry
-from ..scenario.schema import Field
+from ..description.schema import Field
 
 FORCES: Registry = Registry("force element")
 ZERO3 = np.zeros(3)

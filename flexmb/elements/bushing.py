@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scenario import schema as S
+from ..description import schema as S
 from ..numerics.rotations import cross, jlog3, log3
-from ..scenario.units import Kind
+from ..description.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 

@@ -3,7 +3,7 @@ rest, zero at the no-load speed ω0, braking above it), on an undriven revolute 
 prismatic (N, m/s) joint. All of its power T ω is work (it is the energy source of a run-up)."""
 from __future__ import annotations
 
-from ..scenario.schema import Field, FieldKind
+from ..description.schema import Field, FieldKind
 from .base import FORCES, ForceElement
 
 

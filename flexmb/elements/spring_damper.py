@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-from ..scenario import schema as S
-from ..scenario.units import Kind
+from ..description import schema as S
+from ..description.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scenario import schema as S
-from ..scenario.schema import Field, FieldKind
-from ..scenario.units import Kind
+from ..description import schema as S
+from ..description.schema import Field, FieldKind
+from ..description.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 

@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..registry import Registry
-from ..scenario.spec import JointSpec, JointType
+from ..description.spec import JointSpec, JointType
 
 LOCAL = pin.ReferenceFrame.LOCAL
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

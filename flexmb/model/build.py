@@ -32,7 +32,7 @@ from ..drivers import make_driver
 from ..elements import FORCES
 from ..errors import ModelError, ModelNotPrepared
 from ..kinematics.pinmodel import MarkerIndex, Skeleton
-from ..scenario.spec import BodyKind, BodySpec, JointSpec, JointType, Scenario
+from ..description.spec import BodyKind, BodySpec, JointSpec, JointType, Scenario
 
 
 @dataclass(frozen=True, eq=False)

@@ -25,7 +25,7 @@ from scipy.linalg import lapack
 from ..bodies.ffr import LinearFormBody
 from ..elements import MarkerState
 from ..numerics.rotations import quat_rate, quat_to_matrix
-from ..scenario.spec import JointType
+from ..description.spec import JointType
 
 
 @dataclass

@@ -20,7 +20,7 @@ import numpy as np
 from .dynamics import Data, constraint_rows, integrate_positions, kinematics
 from ..errors import ModelError
 from ..numerics.rotations import matrix_to_quat
-from ..scenario.spec import JointType
+from ..description.spec import JointType
 
 MAX_ITERATIONS = 50
 RANK_TOLERANCE = 1e-9

@@ -16,7 +16,7 @@ import numpy as np
 from .dynamics import kinematics, make_data, marker_kin
 from .initial import Consistency, make_consistent, raw_initial_state
 from .build import Model, bind_constraints, build_model, freeze
-from ..scenario.spec import Scenario
+from ..description.spec import Scenario
 
 
 def prepare(scenario: Scenario) -> tuple[Model, np.ndarray, Consistency]:

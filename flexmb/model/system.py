@@ -8,7 +8,7 @@ import numpy as np
 from .dynamics import make_data, mass_matrix_diagnosis, rhs
 from .initial import Projector, size_scale
 from .problem import Problem
-from ..scenario.spec import JointType
+from ..description.spec import JointType
 
 ELASTIC_SCALE = 1e-6
 """Elastic coordinates are resolved to rtol times 1e-6 of their body's length (1 µm for a 1 m beam)."""

@@ -103,7 +103,7 @@ def read_mesh(path: str):
     import contextlib
     import io
 
-    from ..scenario.inputs import MESH_LIMIT, InputFileError, check_regular
+    from ..files.inputs import MESH_LIMIT, InputFileError, check_regular
     try:
         check_regular(path, "a mesh file", MESH_LIMIT)   # a FIFO, a device or a huge file: never handed to meshio
     except InputFileError as exc:
@@ -132,7 +132,7 @@ def read_mesh(path: str):
 
 
 def build_mesh(spec):
-    """The scikit-fem mesh of a ``SolidMesh`` description (``flexmb.scenario.spec``), cached by it."""
+    """The scikit-fem mesh of a ``SolidMesh`` description (``flexmb.description.spec``), cached by it."""
     return _build_mesh(spec)
 
 

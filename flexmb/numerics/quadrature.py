@@ -30,7 +30,7 @@ import math
 import numpy as np
 
 from ..errors import ModelError
-from ..scenario.spec import Geometry, Section
+from ..description.spec import Geometry, Section
 
 POINTS_PER_SEGMENT = 20
 """Gauss-Legendre points per segment of the composite rule along the length."""

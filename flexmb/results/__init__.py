@@ -1,11 +1,10 @@
 """What a run gives: the result objects and the results file (``data``: ``Results`` and its parts, results.h5),
-writing files all or nothing (``storage``), and the surface meshes bodies are drawn with (``surface``).
+and the surface meshes bodies are drawn with (``surface``).
 
 ``from flexmb.results import Results`` (and the other result classes) works as before the layout of 0.7."""
 from __future__ import annotations
 
-from .data import (ENERGY_KEYS, Anchor, BodyResult, ConstraintResult, Drawing, ForceResult, JointResult,  # noqa: F401
-                   PointResult, Results)
+from .data import ENERGY_KEYS, Anchor, BodyResult, ConstraintResult, Drawing, ForceResult, JointResult, PointResult, Results
 
 from .._lazy import submodule_getattr  # noqa: E402
 

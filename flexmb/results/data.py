@@ -26,9 +26,9 @@ Layout of ``results.h5`` (README, "Command line, results, Python API"):
 
 Everything a viewer draws is in the file: no scenario needs to be re-read. ``Results.save`` builds the file in
 memory (HDF5's core driver), seals it (``SEAL_BYTES``: a user block with the SHA-256 and length of the rest) and
-writes it with ``flexmb.results.storage.atomic_write`` (a temporary file in the target directory renamed into place), so
+writes it with ``flexmb.files.storage.atomic_write`` (a temporary file in the target directory renamed into place), so
 a file under the final name is always complete, and a full disk is an ``OSError`` of Python's own I/O.
-``Results.load`` checks the seal before HDF5 reads anything and raises ``flexmb.results.storage.ResultsError`` (one line
+``Results.load`` checks the seal before HDF5 reads anything and raises ``flexmb.files.storage.ResultsError`` (one line
 naming the file) for a file it cannot trust; every name that becomes a group must be a plain name.
 Measured (400 000 samples, 160 MB, this machine under load): save 0.33 s before the seal, 0.8-1.1 s with it
 (the in-memory image, its copy, the SHA-256 0.1 s); load 0.08 s before, 0.2-0.4 s (reading and hashing the file).
@@ -42,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .storage import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
+from ..files.storage import ResultsError, atomic_write, default_file_mode, plain_name  # noqa: F401 (re-exported)
 
 ENERGY_KEYS = ("kinetic", "strain", "gravity", "springs", "work", "dissipated", "balance_error")
 SEAL_BYTES = 512
@@ -284,7 +284,7 @@ class Results:
         return atomic_write(path, write, mode="wb")
 
     def _check_names(self) -> None:
-        """Every name that becomes an HDF5 group is a plain name (``flexmb.results.storage.plain_name``), checked before
+        """Every name that becomes an HDF5 group is a plain name (``flexmb.files.storage.plain_name``), checked before
         anything is written: a name with '/' would put its data outside its group."""
         for what, names in (("body", self.bodies), ("joint", self.joints), ("point", self.points),
                             ("force element", self.forces), ("constraint", self.constraints)):
@@ -393,7 +393,7 @@ class Results:
     def load(cls, path) -> "Results":
         """Read a ``results.h5`` (or ``results.partial.h5``) written by :meth:`save`.
 
-        Raises ``flexmb.results.storage.ResultsError`` (one line naming the file: what was expected, what was found) for
+        Raises ``flexmb.files.storage.ResultsError`` (one line naming the file: what was expected, what was found) for
         a missing, empty, truncated, damaged (a checksum that does not match) or foreign file, or one whose
         histories do not have one row per output time."""
         path = Path(path)

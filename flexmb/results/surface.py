@@ -193,7 +193,7 @@ def merged(meshes) -> SurfaceMesh:
 
 # ---------------------------------------------------------------------------- bodies
 def body_mesh(spec, *, n_along: int = N_ALONG, n_around: int = N_AROUND) -> SurfaceMesh:
-    """The undeformed surface of a body description (``flexmb.scenario.spec.BodySpec``); a rigid body
+    """The undeformed surface of a body description (``flexmb.description.spec.BodySpec``); a rigid body
     is drawn in a different colour than a flexible one."""
     if spec.geometry is not None:
         rigid = str(spec.kind) == "rigid"

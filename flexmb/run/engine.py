@@ -13,7 +13,7 @@ from ..errors import ModelError, SimulationFailed
 from ..model.prepare import prepare  # noqa: F401 - the one prepare step (``flexmb.model.prepare``), also flexmb.run.engine.prepare
 from ..model.problem import output_times  # noqa: F401 - also flexmb.run.engine.output_times
 from ..results.data import Results
-from ..scenario.spec import Scenario
+from ..description.spec import Scenario
 from ..solve.integrate import integrate
 from ..model.system import make_problem
 

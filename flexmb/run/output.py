@@ -10,13 +10,13 @@ replaced as a whole, so plots of an earlier run that this run does not make disa
 ``write_partial`` is for a failed simulation: it writes ``results.partial.h5`` and
 ``summary.partial.json`` only, and never touches an earlier run's ``results.h5``/``summary.json``.
 
-Every file is written through ``flexmb.results.storage.atomic_write`` (a temporary name in the same folder, renamed into
+Every file is written through ``flexmb.files.storage.atomic_write`` (a temporary name in the same folder, renamed into
 place when complete). The temporary directory is made beside the run directory, or inside it when only the run
 directory itself can be written. The moves into place run with Ctrl-C, SIGTERM and SIGHUP held back (a few
 milliseconds): a signal arriving then is delivered once the directory is whole again. A write that fails (a
-full disk, a read-only file system) raises ``flexmb.results.storage.WriteFailed`` naming the file and the reason, with
+full disk, a read-only file system) raises ``flexmb.files.storage.WriteFailed`` naming the file and the reason, with
 nothing of this run left behind; ``rescue`` then keeps ``results.h5`` and ``summary.json`` in a folder that
-works (``flexmb.results.storage.rescue_folders``).
+works (``flexmb.files.storage.rescue_folders``).
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ import threading
 import time
 from pathlib import Path
 
-from ..results.storage import WriteFailed, atomic_write, os_reason, rescue_folders
+from ..files.storage import WriteFailed, atomic_write, os_reason, rescue_folders
 
 RESULTS = "results.h5"
 SUMMARY = "summary.json"
@@ -169,7 +169,7 @@ def write_partial(results, out_dir) -> dict[str, Path]:
 def rescue(results, *, partial: bool = False) -> dict[str, Path] | None:
     """Keep ``results.h5`` and ``summary.json`` (``results.partial.h5``/``summary.partial.json`` with
     ``partial``) of a run whose run directory could not be written, in a new folder
-    ``flexmb-rescue-<name>-<time>-XXXX`` of the first of ``flexmb.results.storage.rescue_folders`` that works.
+    ``flexmb-rescue-<name>-<time>-XXXX`` of the first of ``flexmb.files.storage.rescue_folders`` that works.
 
     Returns ``{'results': Path, 'summary': Path}``, or None when no folder worked.
     """

@@ -10,7 +10,7 @@ import re
 
 import numpy as np
 
-from .units import Kind, expected, show_text, show_value, to_si
+from ..description.units import Kind, expected, show_text, show_value, to_si
 
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
 """The one pattern of every name a scenario gives (bodies, joints, force elements, constraints, recorded

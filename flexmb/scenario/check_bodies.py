@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .units import Kind, show_text, show_value
+from ..description.units import Kind, show_text, show_value
 from .check import ABSENT, MAX_COUNT, Checker
-from .spec import FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary, Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk, RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh, SolidRegion
+from ..description.spec import FE_DIRECTIONS, BeamFE, BeamModes, BeamSegment, BeamTheory, BodyKind, BodySpec, Boundary, Damping, FESolid, Formulation, Geometry, Material, NodeSupport, PointMass, Reduction, RigidDisk, RigidInertia, RotaryInertia, Section, SOLID_DIRECTIONS, SolidMesh, SolidRegion
 
 BODY_KEYS = ("model", "kind", "geometry", "material", "shapes", "mass", "com", "inertia",
              "formulation", "damping", "point_masses")
@@ -392,7 +392,7 @@ class BodyChecks(Checker):
         mark, _ = self.ctx.mark_of(tuple(p))
         base = os.path.dirname(os.path.abspath(mark.file)) if mark is not None and mark.override is None else os.getcwd()
         path = os.path.normpath(os.path.join(base, os.path.expanduser(value)))
-        from .inputs import MESH_LIMIT, InputFileError, read_bytes
+        from ..files.inputs import MESH_LIMIT, InputFileError, read_bytes
         try:
             digest = hashlib.sha256(read_bytes(path, "a mesh file", MESH_LIMIT)).hexdigest()
         except InputFileError as exc:

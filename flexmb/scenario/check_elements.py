@@ -1,5 +1,5 @@
 """Validation of what the extension registries declare: driver keys, force elements, constraints,
-body points and recorded points (``outputs.points``), against the ``flexmb.scenario.schema`` fields of each
+body points and recorded points (``outputs.points``), against the ``flexmb.description.schema`` fields of each
 registered class. Every problem is reported with its file, line and key path; the classes receive SI
 values only.
 """
@@ -7,14 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import signals
+from ..description import signals
 from ..constraints import CONSTRAINTS
 from ..elements import FORCES
-from . import schema as S
-from .schema import Field, FieldKind
-from .units import Kind, expected, label, show_value
+from ..description import schema as S
+from ..description.schema import Field, FieldKind
+from ..description.units import Kind, expected, label, show_value
 from .check import ABSENT, Checker, unknown_message
-from .spec import BodyKind, BodyPoint, ConstraintSpec, ForceSpec, JointType
+from ..description.spec import BodyKind, BodyPoint, ConstraintSpec, ForceSpec, JointType
 
 POINT_TOLERANCE = 1e-9
 """Relative tolerance of the 'inside the volume' test of body points on flexible bodies."""
@@ -289,7 +289,7 @@ class ElementChecks(Checker):
 
     @staticmethod
     def _expected(kind):
-        from .units import expected
+        from ..description.units import expected
         return expected(kind)
 
     # ------------------------------------------------------------------ constraints

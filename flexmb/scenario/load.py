@@ -10,7 +10,7 @@ Stages, each handing plain Python objects to the next:
    directory for a ``--set bodies.<name>.model=...``); a model file may not itself contain
    ``model:`` (one level only);
 3. apply the overrides by dotted key path (values parsed as YAML);
-4. validate everything, converting quantities to SI with ``flexmb.scenario.units``, collecting every
+4. validate everything, converting quantities to SI with ``flexmb.description.units``, collecting every
    problem; raise one ``ScenarioError`` listing them (``file:line:col: key.path: ...``),
    or return the frozen ``Scenario``.
 """
@@ -24,9 +24,9 @@ from collections.abc import Mapping
 import yaml
 
 from ..errors import ScenarioError
-from .inputs import YAML_LIMIT, InputFileError, read_bytes
-from .units import show_text, show_value
-from .spec import Scenario
+from ..files.inputs import YAML_LIMIT, InputFileError, read_bytes
+from ..description.units import show_text, show_value
+from ..description.spec import Scenario
 from .validate import TOP_KEYS, Validator
 from .yamlsrc import Mark, YamlSourceError, parse_text
 

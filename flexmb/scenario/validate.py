@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..drivers import DRIVERS
-from .units import Kind, show_value, speeds_to_si
-from . import spec
+from ..description.units import Kind, show_value, speeds_to_si
+from ..description import spec
 from ..numerics.rotations import exp3
 from .check import ABSENT, SCENARIO_NAME, suggest, unknown_message
 from .check_bodies import BodyChecks
 from .check_elements import ElementChecks, joint_units
-from .spec import FRAMES, SOLVER_METHODS, BodyInitial, BodyKind, BodySpec, DriverSpec, FreeJointInitial, JointSpec, JointType, OutputsSpec, Scenario, ScalarJointInitial, SolverSpec
+from ..description.spec import FRAMES, SOLVER_METHODS, BodyInitial, BodyKind, BodySpec, DriverSpec, FreeJointInitial, JointSpec, JointType, OutputsSpec, Scenario, ScalarJointInitial, SolverSpec
 
 
 TOP_KEYS = ("name", "description", "bodies", "joints", "constraints", "forces", "drivers", "initial",

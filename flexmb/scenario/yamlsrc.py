@@ -144,7 +144,7 @@ class _Builder:
                 self.problems.append(f"{self.where(node)}: unsupported YAML value: {e.problem}")
                 return None
             except ValueError as e:            # e.g. an integer of more than 4300 digits
-                from .units import show_value
+                from ..description.units import show_value
                 self.problems.append(f"{self.where(node)}: expected a number of at most 4300 digits or a "
                                      f"string, got {show_value(node.value)} ({str(e).split(':')[0]})")
                 return None
@@ -193,7 +193,7 @@ SAFE_TAGS = frozenset({"!", *(_STD + t for t in ("str", "int", "float", "bool", 
 
 
 def _shown_tag(tag: str) -> str:
-    from .units import show_text
+    from ..description.units import show_text
     return show_text("!!" + tag[len(_STD):] if tag.startswith(_STD) else tag, limit=60)
 
 
@@ -234,7 +234,7 @@ def parse_text(text: str, *, file: str, override: str | None = None):
         except yaml.YAMLError:                  # an error is re-read by the Python parser for its message
             node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as e:
-        from .units import show_value
+        from ..description.units import show_value
         if override is not None:
             raise YamlSourceError([f"--set {override}: invalid YAML value "
                                    f"{show_value(text)}: {getattr(e, 'problem', None) or e}"]) from None

@@ -42,7 +42,7 @@ import numpy as np
 from ..errors import ModelError
 from ..numerics.quadrature import gauss_legendre, section_rule
 from ..numerics.rotations import skew
-from ..scenario.spec import BeamFE, BeamTheory, Geometry, Material, Reduction
+from ..description.spec import BeamFE, BeamTheory, Geometry, Material, Reduction
 from . import SHAPES
 from .base import Coordinate, CoordinateKind, ShapeSet, tilt_work
 from .beam_modes import section_properties

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..numerics.quadrature import line_rule, section_radii, volume_rule
-from ..scenario.spec import BeamModes, Boundary, Geometry, Material, RotaryInertia, Section
+from ..description.spec import BeamModes, Boundary, Geometry, Material, RotaryInertia, Section
 from .base import Coordinate, CoordinateKind, ShapeSet, tilt_work
 
 _EPS = np.finfo(float).eps

@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ..scenario.spec import FESolid, Reduction, SOLID_DIRECTIONS
+from ..description.spec import FESolid, Reduction, SOLID_DIRECTIONS
 from . import SHAPES
 from .base import Coordinate, CoordinateKind, ShapeSet
 from ..numerics.meshes import build_mesh, node_positions, surface_nodes, tie_rank, turn_arms, within
@@ -206,7 +206,7 @@ class SolidShapeSet(ShapeSet):
     def _save(self) -> None:
         if self.cache_file is None:
             return
-        from ..results.storage import atomic_write
+        from ..files.storage import atomic_write
         d = {"basis": self.basis, "interface_basis": self.interface_basis, "frequencies": self.frequencies,
              "pairs": np.array(self._pairs, int).reshape(-1, 2), "k_ff": self._k_ff,
              "kinds": np.array([f"{c.kind.value}:{c.direction}" for c in self.coordinates]),

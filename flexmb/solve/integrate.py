@@ -15,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..scenario.spec import SOLVER_METHODS as METHODS
+from ..description.spec import SOLVER_METHODS as METHODS
 from .base import IntegrationResult, record_drift
 
 

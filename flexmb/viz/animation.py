@@ -22,7 +22,7 @@ Nothing of the run reaches the page as markup: every text (scenario name and des
 bodies, joints, points, elements and coordinates in the panel's lines, notes, status) is HTML-escaped in the
 markup and, in the script's data, JSON with ``<``, ``>``, ``&`` and the line separators written as ``\\uXXXX``
 escapes (``script_json``), so no text can close the script element or open a tag; the meshcat commands are
-base64. The page is written with ``flexmb.results.storage.atomic_write``.
+base64. The page is written with ``flexmb.files.storage.atomic_write``.
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 
-from ..results.storage import atomic_write
+from ..files.storage import atomic_write
 from .scene import MAX_MORPH_TARGETS, Scene, build_scene
 
 _SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028", "\u2029": "\\u2029"}

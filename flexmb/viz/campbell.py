@@ -11,8 +11,8 @@ _MARK = {"forward": "^", "backward": "v", "": "o"}
 
 
 def _save(fig, path) -> Path:
-    """``fig`` as the PNG ``path``, written all or nothing (``flexmb.results.storage.atomic_write``)."""
-    from ..results.storage import atomic_write
+    """``fig`` as the PNG ``path``, written all or nothing (``flexmb.files.storage.atomic_write``)."""
+    from ..files.storage import atomic_write
     return atomic_write(Path(path), lambda f: fig.savefig(f, format="png"))
 
 

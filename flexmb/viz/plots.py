@@ -21,7 +21,7 @@ matplotlib is imported inside the functions, and figures are drawn with the Agg 
 (no ``pyplot``), so this neither needs a display nor changes a user's backend. Texts from the run (name,
 description, names) are drawn as they are (``text.parse_math`` off: a ``$`` in a description is a dollar sign,
 never mathtext that could fail to parse); a file is named after a body only if the name is a plain name
-(``flexmb.results.storage.plain_name``), and each figure is written with ``flexmb.results.storage.atomic_write``.
+(``flexmb.files.storage.plain_name``), and each figure is written with ``flexmb.files.storage.atomic_write``.
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..results.storage import atomic_write, plain_name
+from ..files.storage import atomic_write, plain_name
 
 DPI = 150
 _WIDTH_IN = 11.0

@@ -455,7 +455,7 @@ class ConstraintSpec:
 @dataclass(frozen=True)
 class ForceSpec:
     """A force element: ``type`` names a registered element (``flexmb.elements.FORCES``); ``params``
-    its keys in SI (body points as ``BodyPoint``, signals as ``flexmb.scenario.signals.Signal``)."""
+    its keys in SI (body points as ``BodyPoint``, signals as ``flexmb.description.signals.Signal``)."""
     name: str
     type: str
     params: dict

@@ -50,7 +50,7 @@ def registry():
         return pint.UnitRegistry()
 
 
-def __getattr__(name):            # ``flexmb.scenario.units.ureg``: the registry, imported when first asked for
+def __getattr__(name):            # ``flexmb.description.units.ureg``: the registry, imported when first asked for
     if name == "ureg":
         return registry()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

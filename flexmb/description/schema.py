@@ -2,7 +2,7 @@
 
 Each registered class lists its keys as ``FIELDS = {"stiffness": Field(...), ...}``; the scenario
 validator (``flexmb.scenario.check_elements``) checks a YAML mapping against them, converts units
-with ``flexmb.scenario.units`` and reports every problem with its file, line and key path. The class then
+with ``flexmb.description.units`` and reports every problem with its file, line and key path. The class then
 receives plain SI values (floats, numpy arrays, names) and never sees YAML.
 """
 from __future__ import annotations
