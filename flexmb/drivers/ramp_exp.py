@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from ..schema import Field, FieldKind
-from ..units import Kind
+from ..description.schema import Field, FieldKind
+from ..description.units import Kind
 from .base import DRIVERS, Driver
 
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import schema as S
-from ..schema import Field, FieldKind
-from ..units import Kind
+from ..description import schema as S
+from ..description.schema import Field, FieldKind
+from ..description.units import Kind
 from .base import ZERO3, FORCES, ForceElement
 
 
